@@ -1,0 +1,8 @@
+# warnings.cmake: the INTERFACE target that carries the project's warning flags.
+add_library(gyrorts_warnings INTERFACE)
+target_compile_options(gyrorts_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wnon-virtual-dtor
+  -Wold-style-cast -Woverloaded-virtual)
+if(GYRORTS_WERROR)
+  target_compile_options(gyrorts_warnings INTERFACE -Werror)
+endif()

@@ -1,0 +1,103 @@
+// instrument.hpp: the interface the service drives every gyro RTS through (GeoCOM or otherwise).
+#pragma once
+
+#include <boost/asio/awaitable.hpp>
+#include <boost/system/error_code.hpp>
+#include <boost/system/result.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace gyrorts::drivers {
+
+// Failure contract: expected domain failures (no target, timeout, link down, bad reply) are values
+// carried in the error_code of a result; only programming errors and resource exhaustion throw.
+template <class T>
+using result = boost::system::result<T, boost::system::error_code>;
+
+using clock = std::chrono::system_clock;
+
+// How serious the instrument's return code was for a reply that still carried data.
+enum class severity : std::uint8_t { ok, warning, error };
+
+struct identity {
+  std::string name;        // CSV_GetInstrumentName
+  std::string serial;      // CSV_GetInstrumentNo
+  std::string sw_version;  // COM_GetSWVersion, "release.version.subversion"
+};
+
+struct level_status {
+  bool level = false;            // within the compensator's working range
+  double cross_tilt_rad = 0.0;   // transverse axis inclination
+  double length_tilt_rad = 0.0;  // line-of-sight axis inclination
+  double compensator_range_rad = 0.0;
+};
+
+// Result of a gyro north seek. The gyro's north-seeking result: at circle reading `hz` the
+// telescope pointed to gyro azimuth `gyro_azimuth` (gyro north + the gyro constant = true north).
+struct north_seek_result {
+  double hz = 0.0;
+  double gyro_azimuth = 0.0;
+  double sigma = 0.0;  // the gyro's own estimate of this run's sigma, radians
+  std::chrono::milliseconds duration{0};
+};
+
+// A search window centred on the current pointing, half-widths in radians.
+struct search_window {
+  double hz_half_width = 0.0;
+  double v_half_width = 0.0;
+};
+
+struct measurement {
+  double hz = 0.0;              // rad, clockwise circle reading
+  double v = 0.0;               // rad, zenith angle
+  std::optional<double> slope;  // m; empty when only angles came back (rc 1285)
+  double cross_incline = 0.0;
+  double length_incline = 0.0;
+  clock::time_point measured_at;  // measurement epoch (instrument time mapped to UTC, or receipt
+                                  // time minus the configured latency)
+  clock::time_point received_at;  // when the reply's last byte arrived
+  int rc = 0;                     // the GeoCOM return code of the reply
+  severity rc_severity = severity::ok;
+};
+
+enum class edm_mode : std::uint8_t { single_standard, single_fast, tracking_continuous };
+
+class instrument {
+ public:
+  virtual ~instrument() = default;
+
+  virtual boost::asio::awaitable<result<void>> connect() = 0;
+  virtual void close() = 0;
+  virtual bool is_connected() const = 0;
+
+  virtual boost::asio::awaitable<result<identity>> identify() = 0;
+
+  // Levelling device (vendor extension): start levelling and wait until level or failed.
+  virtual boost::asio::awaitable<result<level_status>> level() = 0;
+  virtual boost::asio::awaitable<result<level_status>> read_level() = 0;
+
+  // Gyro (vendor extension): run one north seek and wait for its result.
+  virtual boost::asio::awaitable<result<north_seek_result>> north_seek() = 0;
+
+  virtual boost::asio::awaitable<result<void>> point_at(double hz, double v) = 0;
+  virtual boost::asio::awaitable<result<void>> fine_adjust(search_window window) = 0;
+  virtual boost::asio::awaitable<result<void>> search(search_window window) = 0;
+  virtual boost::asio::awaitable<result<void>> power_search(search_window window,
+                                                            double min_range_m,
+                                                            double max_range_m) = 0;
+  virtual boost::asio::awaitable<result<void>> lock_in() = 0;
+  virtual boost::asio::awaitable<result<bool>> lock_status() = 0;
+
+  // One measurement of angles and distance at the current pointing (or of the locked prism).
+  virtual boost::asio::awaitable<result<measurement>> measure() = 0;
+  virtual boost::asio::awaitable<result<void>> start_tracking() = 0;
+  virtual boost::asio::awaitable<result<void>> stop_tracking() = 0;
+
+  virtual boost::asio::awaitable<result<void>> set_prism_constant(double metres) = 0;
+  virtual boost::asio::awaitable<result<void>> set_edm_mode(edm_mode mode) = 0;
+};
+
+}  // namespace gyrorts::drivers

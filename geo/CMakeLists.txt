@@ -1,0 +1,8 @@
+# geo: the pure geodetic and error-model library (angles, CRS via PROJ, reductions, adjustment).
+add_library(gyrorts_geo STATIC
+  angles.cpp
+)
+target_include_directories(gyrorts_geo PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gyrorts_geo
+  PUBLIC Eigen3::Eigen
+  PRIVATE gyrorts_warnings PkgConfig::PROJ)

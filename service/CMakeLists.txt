@@ -1,0 +1,13 @@
+# service: station state machine, automatic mode, node manager, fix hub, store, config, CLI, main.
+add_library(gyrorts_service STATIC
+  cli/commands.cpp
+  cli/version_command.cpp
+)
+target_include_directories(gyrorts_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(gyrorts_service PRIVATE GYRORTS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gyrorts_service
+  PUBLIC gyrorts_geo gyrorts_drivers nlohmann_json::nlohmann_json PkgConfig::PQXX
+  PRIVATE gyrorts_warnings)
+
+add_executable(gyrorts main.cpp)
+target_link_libraries(gyrorts PRIVATE gyrorts_service gyrorts_api gyrorts_warnings)

@@ -1,0 +1,20 @@
+# tests: GoogleTest suites discovered by ctest and labelled unit, integration, browser, container.
+
+# gyrorts_add_test(NAME LABEL label SOURCES ... [LIBS ...])
+function(gyrorts_add_test name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
+                                        gyrorts_warnings)
+  target_compile_definitions(${name} PRIVATE
+    GYRORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GYRORTS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  gtest_discover_tests(${name}
+    DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+add_subdirectory(geo)
