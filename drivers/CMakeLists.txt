@@ -1,4 +1,13 @@
 # drivers: the instrument interface, the GeoCOM codec and client, and the simulator executable.
-add_library(gyrorts_drivers INTERFACE)
-target_include_directories(gyrorts_drivers INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(gyrorts_drivers INTERFACE gyrorts_geo Boost::boost Threads::Threads)
+add_library(gyrorts_drivers STATIC instrument.cpp)
+target_include_directories(gyrorts_drivers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gyrorts_drivers PUBLIC gyrorts_geo Boost::boost Threads::Threads
+                                      PRIVATE gyrorts_warnings)
+target_compile_definitions(gyrorts_drivers PUBLIC BOOST_ASIO_NO_DEPRECATED)
+
+# Each subfolder appends its sources to gyrorts_drivers (geocom) or adds its own executable (sim).
+foreach(sub geocom sim)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()

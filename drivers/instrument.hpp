@@ -21,6 +21,7 @@ using clock = std::chrono::system_clock;
 
 // How serious the instrument's return code was for a reply that still carried data.
 enum class severity : std::uint8_t { ok, warning, error };
+const char* to_string(severity value);
 
 struct identity {
   std::string name;        // CSV_GetInstrumentName

@@ -9,5 +9,12 @@ target_link_libraries(gyrorts_service
   PUBLIC gyrorts_geo gyrorts_drivers nlohmann_json::nlohmann_json PkgConfig::PQXX
   PRIVATE gyrorts_warnings)
 
+# Each subfolder appends its sources to gyrorts_service with target_sources().
+foreach(sub station store config hub)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
+
 add_executable(gyrorts main.cpp)
 target_link_libraries(gyrorts PRIVATE gyrorts_service gyrorts_api gyrorts_warnings)

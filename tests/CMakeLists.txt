@@ -1,6 +1,6 @@
 # tests: GoogleTest suites discovered by ctest and labelled unit, integration, browser, container.
 
-# gyrorts_add_test(NAME LABEL label SOURCES ... [LIBS ...])
+# gyrorts_add_test(NAME LABEL label SOURCES ... [LIBS ...] [TIMEOUT seconds])
 function(gyrorts_add_test name)
   cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   if(NOT T_TIMEOUT)
@@ -11,10 +11,16 @@ function(gyrorts_add_test name)
                                         gyrorts_warnings)
   target_compile_definitions(${name} PRIVATE
     GYRORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GYRORTS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    GYRORTS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    GYRORTS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
     PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
 endfunction()
 
-add_subdirectory(geo)
+# One folder per area; each owns its CMakeLists.txt.
+foreach(sub geo drivers sim service store api integration browser container)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
