@@ -1,0 +1,2 @@
+# service/config: the JSON configuration, validated at start.
+target_sources(gyrorts_service PRIVATE config.cpp)

@@ -1,0 +1,300 @@
+// config.cpp: parsing and validation of the service configuration.
+#include "service/config/config.hpp"
+
+#include "service/config/json_reader.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace gyrorts::service {
+namespace {
+
+std::chrono::milliseconds millis(const json_reader& r, std::string_view name,
+                                 std::chrono::milliseconds fallback) {
+  return std::chrono::milliseconds(r.integer(name, fallback.count(), 0, 3'600'000));
+}
+
+site_config parse_site(const json_reader& r) {
+  site_config site;
+  site.crs = r.string("crs", "");
+  site.lat_deg = r.required_number("lat", -90.0, 90.0);
+  site.lon_deg = r.required_number("lon", -180.0, 180.0);
+  site.mean_height = r.number("mean_height", 0.0, -12000.0, 9000.0);
+  site.refraction_k = r.number("refraction_k", 0.13, -2.0, 2.0);
+  site.earth_radius = r.number("earth_radius", 6371000.0, 6.0e6, 6.5e6);
+  r.no_unknown_keys();
+  return site;
+}
+
+point_sigma parse_sigma(const json_reader& r) {
+  point_sigma s;
+  s.northing = r.number("northing", 0.0, 0.0, 10.0);
+  s.easting = r.number("easting", 0.0, 0.0, 10.0);
+  s.height = r.number("height", 0.0, 0.0, 10.0);
+  r.no_unknown_keys();
+  return s;
+}
+
+control_point_config parse_control_point(const json_reader& r) {
+  control_point_config cp;
+  cp.id = r.required_string("id");
+  cp.northing = r.required_number("northing", -1e8, 1e8);
+  cp.easting = r.required_number("easting", -1e8, 1e8);
+  cp.height = r.required_number("height", -12000.0, 9000.0);
+  cp.sigma = parse_sigma(r.object("sigma"));
+  cp.prism_constant = r.number("prism_constant", 0.0, -1.0, 1.0);
+  cp.reflector_height = r.number("reflector_height", 0.0, -10.0, 10.0);
+  r.no_unknown_keys();
+  return cp;
+}
+
+target_config parse_target(const json_reader& r) {
+  target_config t;
+  t.id = r.required_string("id");
+  t.prism_constant = r.number("prism_constant", 0.0, -1.0, 1.0);
+  t.reflector_height = r.number("reflector_height", 0.0, -10.0, 10.0);
+  const auto region = r.object("region");
+  t.region.from_northing = region.required_number("from_northing", -1e8, 1e8);
+  t.region.from_easting = region.required_number("from_easting", -1e8, 1e8);
+  t.region.to_northing = region.required_number("to_northing", -1e8, 1e8);
+  t.region.to_easting = region.required_number("to_easting", -1e8, 1e8);
+  t.region.half_width = region.number("half_width", 5.0, 0.01, 1000.0);
+  t.region.min_height = region.number("min_height", -12000.0, -12000.0, 9000.0);
+  t.region.max_height = region.number("max_height", 9000.0, -12000.0, 9000.0);
+  if (t.region.min_height > t.region.max_height)
+    throw config_error(region.key_of("min_height"), "must not exceed max_height");
+  region.no_unknown_keys();
+  const auto expected = r.object("expected");
+  if (r.has("expected")) {
+    t.expected_northing = expected.required_number("northing", -1e8, 1e8);
+    t.expected_easting = expected.required_number("easting", -1e8, 1e8);
+    t.expected_height = expected.required_number("height", -12000.0, 9000.0);
+    expected.no_unknown_keys();
+  }
+  r.no_unknown_keys();
+  return t;
+}
+
+instrument_config parse_instrument(const json_reader& r) {
+  instrument_config in;
+  in.transport = r.string("transport", "tcp");
+  if (in.transport != "tcp" && in.transport != "serial")
+    throw config_error(r.key_of("transport"), "must be \"tcp\" or \"serial\"");
+  in.host = r.string("host", in.host);
+  in.port = static_cast<std::uint16_t>(r.integer("port", in.port, 1, 65535));
+  in.device = r.string("device", "");
+  if (in.transport == "serial" && in.device.empty())
+    throw config_error(r.key_of("device"), "is required for the serial transport");
+  in.baud = static_cast<unsigned>(r.integer("baud", in.baud, 1200, 921600));
+  in.parity = r.string("parity", in.parity);
+  if (in.parity != "none" && in.parity != "even" && in.parity != "odd")
+    throw config_error(r.key_of("parity"), "must be none, even or odd");
+  in.latency = millis(r, "latency_ms", in.latency);
+  in.request_timeout = millis(r, "request_timeout_ms", in.request_timeout);
+  in.search_timeout = millis(r, "search_timeout_ms", in.search_timeout);
+  in.north_seek_timeout = millis(r, "north_seek_timeout_ms", in.north_seek_timeout);
+  in.angle_sigma_arcsec = r.number("angle_sigma_arcsec", in.angle_sigma_arcsec, 0.01, 100.0);
+  in.distance_sigma_mm = r.number("distance_sigma_mm", in.distance_sigma_mm, 0.01, 100.0);
+  in.distance_sigma_ppm = r.number("distance_sigma_ppm", in.distance_sigma_ppm, 0.0, 100.0);
+  in.compensator_range_arcsec =
+      r.number("compensator_range_arcsec", in.compensator_range_arcsec, 1.0, 3600.0);
+  r.no_unknown_keys();
+  return in;
+}
+
+std::vector<std::string> parse_ids(const json_reader& r, std::string_view name) {
+  std::vector<std::string> ids;
+  const auto& list = r.array(name);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].is_string() || list[i].get<std::string>().empty())
+      throw config_error(r.key_of(name) + "/" + std::to_string(i), "must be a non-empty id");
+    ids.push_back(list[i].get<std::string>());
+  }
+  return ids;
+}
+
+station_config parse_station(const json_reader& r) {
+  station_config s;
+  s.id = r.required_string("id");
+  s.instrument = parse_instrument(r.object("instrument"));
+  const auto approx = r.object("approximate");
+  s.approx_northing = approx.required_number("northing", -1e8, 1e8);
+  s.approx_easting = approx.required_number("easting", -1e8, 1e8);
+  s.approx_height = approx.required_number("height", -12000.0, 9000.0);
+  s.approx_tolerance = approx.number("tolerance", s.approx_tolerance, 0.01, 1000.0);
+  approx.no_unknown_keys();
+  s.instrument_height = r.number("instrument_height", 0.0, -10.0, 10.0);
+  s.gyro_constant_arcsec = r.number("gyro_constant_arcsec", 0.0, -36000.0, 36000.0);
+  s.gyro_sigma_arcsec = r.number("gyro_sigma_arcsec", s.gyro_sigma_arcsec, 0.1, 36000.0);
+  s.control_points = parse_ids(r, "control_points");
+  if (s.control_points.empty())
+    throw config_error(r.key_of("control_points"), "needs at least one control point");
+  s.targets = parse_ids(r, "targets");
+  s.setup_method = r.string("setup_method", s.setup_method);
+  if (s.setup_method != "backsight" && s.setup_method != "free_station")
+    throw config_error(r.key_of("setup_method"), "must be \"backsight\" or \"free_station\"");
+  if (s.setup_method == "free_station" && s.control_points.size() < 2)
+    throw config_error(r.key_of("control_points"), "free_station needs two or more");
+  s.search_window_deg = r.number("search_window_deg", s.search_window_deg, 0.01, 360.0);
+  s.reacquire_window_deg = r.number("reacquire_window_deg", s.reacquire_window_deg, 0.01, 90.0);
+  s.rate_hz = r.number("rate_hz", s.rate_hz, 0.1, 20.0);
+  s.automatic = r.boolean("automatic", s.automatic);
+  s.tilt_jump_arcsec = r.number("tilt_jump_arcsec", s.tilt_jump_arcsec, 1.0, 36000.0);
+  s.distance_tolerance = r.number("distance_tolerance", s.distance_tolerance, 0.001, 100.0);
+  s.direction_tolerance_deg =
+      r.number("direction_tolerance_deg", s.direction_tolerance_deg, 0.0001, 90.0);
+  s.track_duration = std::chrono::seconds(r.integer("track_duration_s", 0, 0, 86400 * 365));
+  s.max_control_point_failures =
+      static_cast<int>(r.integer("max_control_point_failures", 5, 1, 1000));
+  s.kalman_process_noise = r.number("kalman_process_noise", s.kalman_process_noise, 1e-6, 100.0);
+  r.no_unknown_keys();
+  return s;
+}
+
+database_config parse_database(const json_reader& r) {
+  database_config d;
+  d.url = r.string("url", "");
+  d.journal_dir = r.string("journal_dir", d.journal_dir);
+  d.batch_rows = static_cast<std::size_t>(r.integer("batch_rows", 500, 1, 100000));
+  d.batch_interval = millis(r, "batch_interval_ms", d.batch_interval);
+  d.queue_capacity = static_cast<std::size_t>(r.integer("queue_capacity", 100000, 16, 10000000));
+  r.no_unknown_keys();
+  return d;
+}
+
+api_config parse_api(const json_reader& r) {
+  api_config a;
+  a.listen = r.string("listen", a.listen);
+  a.allow_anonymous_reads = r.boolean("allow_anonymous_reads", false);
+  a.dashboard_dir = r.string("dashboard_dir", "");
+  a.max_body_bytes = static_cast<std::size_t>(r.integer("max_body_bytes", 1 << 20, 1024, 1 << 28));
+  a.max_connections = static_cast<std::size_t>(r.integer("max_connections", 512, 1, 100000));
+  const auto& tokens = r.array("tokens");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < tokens.size(); ++i) {
+    const json_reader t(tokens[i], r.key_of("tokens") + "/" + std::to_string(i));
+    token_config tc;
+    tc.token = t.required_string("token");
+    tc.role = t.required_string("role");
+    if (tc.role != "viewer" && tc.role != "operator")
+      throw config_error(t.key_of("role"), "must be \"viewer\" or \"operator\"");
+    tc.name = t.string("name", "");
+    t.no_unknown_keys();
+    if (!seen.insert(tc.token).second) throw config_error(t.key_of("token"), "is duplicated");
+    a.tokens.push_back(std::move(tc));
+  }
+  r.no_unknown_keys();
+  return a;
+}
+
+template <class T, class Parse>
+std::vector<T> parse_list(const nlohmann::json& list, const std::string& key, Parse parse) {
+  if (!list.is_array()) throw config_error(key, "must be an array");
+  std::vector<T> out;
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string item_key = key + "/" + std::to_string(i);
+    T item = parse(json_reader(list[i], item_key));
+    if (!ids.insert(item.id).second) throw config_error(item_key + "/id", "is duplicated");
+    out.push_back(std::move(item));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<control_point_config> parse_control_points(const nlohmann::json& list,
+                                                       const std::string& key) {
+  return parse_list<control_point_config>(list, key, parse_control_point);
+}
+
+std::vector<target_config> parse_targets(const nlohmann::json& list, const std::string& key) {
+  return parse_list<target_config>(list, key, parse_target);
+}
+
+const control_point_config* service_config::find_control_point(std::string_view id) const {
+  for (const auto& cp : control_points)
+    if (cp.id == id) return &cp;
+  return nullptr;
+}
+
+const target_config* service_config::find_target(std::string_view id) const {
+  for (const auto& t : targets)
+    if (t.id == id) return &t;
+  return nullptr;
+}
+
+service_config parse_config(const nlohmann::json& document) {
+  const json_reader root(document, "");
+  service_config c;
+  c.site = parse_site(root.object("site"));
+  c.database = parse_database(root.object("database"));
+  c.api = parse_api(root.object("api"));
+  c.control_points = parse_control_points(root.array("control_points"), "/control_points");
+  c.targets = parse_targets(root.array("targets"), "/targets");
+  c.stations = parse_list<station_config>(root.array("stations"), "/stations", parse_station);
+  if (c.stations.empty()) throw config_error("/stations", "needs at least one station");
+  for (std::size_t i = 0; i < c.stations.size(); ++i) {
+    const auto& s = c.stations[i];
+    const std::string key = "/stations/" + std::to_string(i);
+    for (std::size_t j = 0; j < s.control_points.size(); ++j)
+      if (!c.find_control_point(s.control_points[j]))
+        throw config_error(key + "/control_points/" + std::to_string(j),
+                           "unknown control point \"" + s.control_points[j] + "\"");
+    for (std::size_t j = 0; j < s.targets.size(); ++j)
+      if (!c.find_target(s.targets[j]))
+        throw config_error(key + "/targets/" + std::to_string(j),
+                           "unknown target \"" + s.targets[j] + "\"");
+  }
+  root.no_unknown_keys();
+  return c;
+}
+
+service_config load_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw config_error(path, "cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw config_error(path, std::string("is not valid JSON: ") + e.what());
+  }
+  return parse_config(document);
+}
+
+nlohmann::json to_json(const control_point_config& cp) {
+  return {{"id", cp.id},
+          {"northing", cp.northing},
+          {"easting", cp.easting},
+          {"height", cp.height},
+          {"sigma",
+           {{"northing", cp.sigma.northing},
+            {"easting", cp.sigma.easting},
+            {"height", cp.sigma.height}}},
+          {"prism_constant", cp.prism_constant},
+          {"reflector_height", cp.reflector_height}};
+}
+
+nlohmann::json to_json(const target_config& t) {
+  nlohmann::json j{{"id", t.id},
+                   {"prism_constant", t.prism_constant},
+                   {"reflector_height", t.reflector_height},
+                   {"region",
+                    {{"from_northing", t.region.from_northing},
+                     {"from_easting", t.region.from_easting},
+                     {"to_northing", t.region.to_northing},
+                     {"to_easting", t.region.to_easting},
+                     {"half_width", t.region.half_width},
+                     {"min_height", t.region.min_height},
+                     {"max_height", t.region.max_height}}}};
+  if (t.expected_northing)
+    j["expected"] = {{"northing", *t.expected_northing},
+                     {"easting", *t.expected_easting},
+                     {"height", *t.expected_height}};
+  return j;
+}
+
+}  // namespace gyrorts::service

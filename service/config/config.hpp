@@ -1,0 +1,155 @@
+// config.hpp: the service configuration (one JSON file), validated at start.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace gyrorts::service {
+
+// A configuration error names the key (a JSON pointer such as /stations/0/instrument/port).
+class config_error : public std::runtime_error {
+ public:
+  config_error(std::string key, const std::string& reason)
+      : std::runtime_error(key + ": " + reason), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+struct site_config {
+  std::string crs;  // "EPSG:4549", a PROJ string, or empty: CGCS2000 3-degree zone of lat/lon
+  double lat_deg = 0.0;
+  double lon_deg = 0.0;
+  double mean_height = 0.0;  // height of the face above the ellipsoid, m (for distance reduction)
+  double refraction_k = 0.13;
+  double earth_radius = 6371000.0;
+};
+
+struct point_sigma {
+  double northing = 0.0;
+  double easting = 0.0;
+  double height = 0.0;
+};
+
+struct control_point_config {
+  std::string id;
+  double northing = 0.0;
+  double easting = 0.0;
+  double height = 0.0;
+  point_sigma sigma;
+  double prism_constant = 0.0;    // m
+  double reflector_height = 0.0;  // m above the mark
+};
+
+// Where a target is expected: a corridor along the face (the shearer's conveyor line) with a
+// half-width and a height band, and the distance band from the station.
+struct target_region {
+  double from_northing = 0.0, from_easting = 0.0;
+  double to_northing = 0.0, to_easting = 0.0;
+  double half_width = 5.0;
+  double min_height = -1e9, max_height = 1e9;
+};
+
+struct target_config {
+  std::string id;
+  double prism_constant = 0.0;
+  double reflector_height = 0.0;
+  target_region region;
+  // Expected position to point at for the first search (defaults to the middle of the corridor).
+  std::optional<double> expected_northing, expected_easting, expected_height;
+};
+
+struct instrument_config {
+  std::string transport = "tcp";  // "tcp" or "serial"
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 7201;
+  std::string device;  // serial device
+  unsigned baud = 115200;
+  std::string parity = "none";            // none, even, odd
+  std::chrono::milliseconds latency{20};  // reply latency subtracted when no instrument time
+  std::chrono::milliseconds request_timeout{3000};
+  std::chrono::milliseconds search_timeout{30000};
+  std::chrono::milliseconds north_seek_timeout{600000};
+  double angle_sigma_arcsec = 0.5;
+  double distance_sigma_mm = 0.6;
+  double distance_sigma_ppm = 1.0;
+  double compensator_range_arcsec = 240.0;
+};
+
+struct station_config {
+  std::string id;
+  instrument_config instrument;
+  double approx_northing = 0.0, approx_easting = 0.0, approx_height = 0.0;
+  double approx_tolerance = 5.0;  // m: how far the real station may be from the approximate one
+  double instrument_height = 0.0;
+  double gyro_constant_arcsec = 0.0;
+  double gyro_sigma_arcsec = 90.0;
+  std::vector<std::string> control_points;  // ids, in the order to observe
+  std::vector<std::string> targets;         // ids, tracked in turn
+  std::string setup_method = "backsight";   // "backsight" or "free_station"
+  double search_window_deg = 4.0;           // full width of the configured search window
+  double reacquire_window_deg = 1.0;        // window around the Kalman prediction
+  double rate_hz = 3.0;
+  bool automatic = true;
+  double tilt_jump_arcsec = 60.0;   // a tilt change beyond this while tracking: the support moved
+  double distance_tolerance = 0.5;  // m: control point distance check
+  double direction_tolerance_deg = 2.0;    // control point direction check
+  std::chrono::seconds track_duration{0};  // >0: track each target this long, then the next
+  int max_control_point_failures = 5;
+  double kalman_process_noise = 0.5;  // m/s^2
+};
+
+struct token_config {
+  std::string token;
+  std::string role;  // "viewer" or "operator"
+  std::string name;
+};
+
+struct database_config {
+  std::string url;  // empty: no persistence (the journal still keeps every fix)
+  std::string journal_dir = ".local/journal";
+  std::size_t batch_rows = 500;
+  std::chrono::milliseconds batch_interval{100};
+  std::size_t queue_capacity = 100000;
+};
+
+struct api_config {
+  std::string listen = "127.0.0.1:8080";
+  std::vector<token_config> tokens;
+  bool allow_anonymous_reads = false;
+  std::string dashboard_dir;  // empty: the built-in api/dashboard of the source tree
+  std::size_t max_body_bytes = 1 << 20;
+  std::size_t max_connections = 512;
+};
+
+struct service_config {
+  site_config site;
+  database_config database;
+  api_config api;
+  std::vector<control_point_config> control_points;
+  std::vector<target_config> targets;
+  std::vector<station_config> stations;
+
+  const control_point_config* find_control_point(std::string_view id) const;
+  const target_config* find_target(std::string_view id) const;
+};
+
+// Parses and validates; throws config_error naming the key on any problem.
+service_config parse_config(const nlohmann::json& document);
+service_config load_config(const std::string& path);
+
+// Validated parsing of the two lists that the API can replace at run time.
+std::vector<control_point_config> parse_control_points(const nlohmann::json& list,
+                                                       const std::string& key);
+std::vector<target_config> parse_targets(const nlohmann::json& list, const std::string& key);
+nlohmann::json to_json(const control_point_config& cp);
+nlohmann::json to_json(const target_config& target);
+
+}  // namespace gyrorts::service

@@ -1,0 +1,4 @@
+# service/station: the station state machine, the station runner and automatic mode, the node manager.
+target_sources(gyrorts_service PRIVATE
+  state_machine.cpp
+)

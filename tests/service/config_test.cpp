@@ -1,0 +1,103 @@
+// config_test.cpp: the shipped configs load; every kind of bad value is refused naming its key.
+#include "service/config/config.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace gyrorts::service {
+namespace {
+
+nlohmann::json minimal() {
+  return nlohmann::json::parse(R"({
+    "site": {"lat": 39.5, "lon": 116.8},
+    "control_points": [{"id": "BS1", "northing": 4372000.0, "easting": 482000.0, "height": -480.0}],
+    "targets": [{"id": "shearer-1", "region": {"from_northing": 4372100, "from_easting": 482000,
+                 "to_northing": 4372300, "to_easting": 482000}}],
+    "stations": [{"id": "face-1", "approximate": {"northing": 4372050, "easting": 481990,
+                  "height": -480}, "control_points": ["BS1"], "targets": ["shearer-1"]}]
+  })");
+}
+
+std::string error_key(const nlohmann::json& doc) {
+  try {
+    parse_config(doc);
+  } catch (const config_error& e) {
+    return e.key();
+  }
+  return "<no error>";
+}
+
+TEST(Config, MinimalConfigGetsTheDocumentedDefaults) {
+  const auto c = parse_config(minimal());
+  ASSERT_EQ(c.stations.size(), 1u);
+  const auto& s = c.stations[0];
+  EXPECT_EQ(s.instrument.transport, "tcp");
+  EXPECT_EQ(s.instrument.port, 7201);
+  EXPECT_DOUBLE_EQ(s.gyro_sigma_arcsec, 90.0);
+  EXPECT_DOUBLE_EQ(s.instrument.angle_sigma_arcsec, 0.5);
+  EXPECT_DOUBLE_EQ(c.site.refraction_k, 0.13);
+  EXPECT_EQ(s.setup_method, "backsight");
+  EXPECT_TRUE(s.automatic);
+  EXPECT_EQ(c.api.listen, "127.0.0.1:8080");
+  EXPECT_FALSE(c.api.allow_anonymous_reads);
+  EXPECT_EQ(c.database.batch_rows, 500u);
+}
+
+TEST(Config, BadValuesNameTheirKey) {
+  auto doc = minimal();
+  doc["site"]["lat"] = 91.0;
+  EXPECT_EQ(error_key(doc), "/site/lat");
+
+  doc = minimal();
+  doc["site"]["lat"] = "north";
+  EXPECT_EQ(error_key(doc), "/site/lat");
+
+  doc = minimal();
+  doc["stations"][0]["instrument"] = {{"port", 70000}};
+  EXPECT_EQ(error_key(doc), "/stations/0/instrument/port");
+
+  doc = minimal();
+  doc["stations"][0]["targets"] = {"nope"};
+  EXPECT_EQ(error_key(doc), "/stations/0/targets/0");
+
+  doc = minimal();
+  doc["stations"][0]["rate_hz"] = 50;
+  EXPECT_EQ(error_key(doc), "/stations/0/rate_hz");
+
+  doc = minimal();
+  doc["stations"][0]["setup_method"] = "free_station";  // needs two control points
+  EXPECT_EQ(error_key(doc), "/stations/0/control_points");
+
+  doc = minimal();
+  doc["control_points"].push_back(doc["control_points"][0]);
+  EXPECT_EQ(error_key(doc), "/control_points/1/id");
+
+  doc = minimal();
+  doc["stations"][0]["gyro_constnat_arcsec"] = 12.0;  // misspelt: refused, not ignored
+  EXPECT_EQ(error_key(doc), "/stations/0/gyro_constnat_arcsec");
+
+  doc = minimal();
+  doc["api"] = {{"tokens", {{{"token", "x"}, {"role", "admin"}}}}};
+  EXPECT_EQ(error_key(doc), "/api/tokens/0/role");
+
+  doc = minimal();
+  doc.erase("stations");
+  EXPECT_EQ(error_key(doc), "/stations");
+}
+
+TEST(Config, ShippedConfigsLoad) {
+  for (const char* name : {"demo-face.json", "paper-2023.json"}) {
+    const std::string path = std::string(GYRORTS_SOURCE_DIR) + "/config/" + name;
+    const auto c = load_config(path);
+    EXPECT_FALSE(c.stations.empty()) << name;
+    EXPECT_EQ(c.stations[0].instrument.port, 7201) << name;
+    EXPECT_TRUE(c.stations[0].automatic) << name;
+  }
+}
+
+TEST(Config, UnreadableOrInvalidFileIsAConfigError) {
+  EXPECT_THROW(load_config("/nonexistent/gyrorts.json"), config_error);
+}
+
+}  // namespace
+}  // namespace gyrorts::service
