@@ -1,0 +1,141 @@
+// fix_hub.hpp: serialises each fix and station event once and fans it out to stream subscribers.
+#pragma once
+
+#include "service/fix.hpp"
+#include "service/station_event.hpp"
+
+#include <boost/asio/any_io_executor.hpp>
+#include <boost/asio/awaitable.hpp>
+#include <boost/asio/experimental/concurrent_channel.hpp>
+#include <boost/system/error_code.hpp>
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gyrorts::service {
+
+// One stream message, serialised once and shared by every subscriber.
+struct stream_frame {
+  enum class kind : std::uint8_t { fix, state };
+  kind type = kind::fix;
+  std::string station;
+  std::string target;    // fix frames only
+  std::int64_t seq = 0;  // fix frames only
+  clock::time_point t;   // measurement epoch (fix) or event time (state)
+  std::string text;      // the JSON message
+};
+using frame_ptr = std::shared_ptr<const stream_frame>;
+
+// Which frames a subscriber wants; an empty field matches everything. State frames are matched on
+// the station only.
+struct stream_filter {
+  std::string station;
+  std::string target;
+  bool matches(const stream_frame& frame) const;
+};
+
+struct hub_options {
+  std::size_t ring_capacity = 8192;     // recent fix frames kept per station for `since` replay
+  std::size_t subscriber_queue = 1024;  // frames a subscriber may fall behind before it is dropped
+};
+
+// Latency from measurement epoch to publication, Prometheus-style cumulative buckets (seconds).
+inline constexpr std::array<double, 10> latency_buckets{0.005, 0.01, 0.025, 0.05, 0.1,
+                                                        0.25,  0.5,  1.0,   2.5,  5.0};
+
+struct station_stream_stats {
+  std::string station;
+  std::uint64_t fixes = 0;
+  std::int64_t last_seq = 0;
+  double fix_rate_hz = 0.0;  // over the last 10 s of measurement epochs
+};
+
+struct hub_stats {
+  std::uint64_t fixes = 0;
+  std::uint64_t events = 0;
+  std::uint64_t subscribers = 0;  // live now
+  std::uint64_t dropped = 0;      // subscribers dropped for being slow, since start
+  std::array<std::uint64_t, latency_buckets.size() + 1> latency_counts{};  // last: +Inf
+  double latency_sum = 0.0;                                              // seconds
+  std::vector<station_stream_stats> stations;
+};
+
+class fix_hub;
+
+// One subscriber's bounded queue. The subscriber awaits next() on its own executor; the hub only
+// ever try-sends into the queue and drops the subscriber when it is full.
+class subscription {
+ public:
+  using channel = boost::asio::experimental::concurrent_channel<void(boost::system::error_code,
+                                                                     frame_ptr)>;
+  subscription(boost::asio::any_io_executor ex, stream_filter filter, std::size_t capacity);
+
+  // The next frame, or nullptr once the subscription ended (dropped, hub closed, or cancel()).
+  boost::asio::awaitable<frame_ptr> next();
+  // True when the hub dropped this subscriber because its queue was full.
+  bool dropped() const { return dropped_.load(); }
+  // Ends the subscription (next() returns nullptr); the hub forgets it on its next publish.
+  void cancel();
+  const stream_filter& filter() const { return filter_; }
+
+ private:
+  friend class fix_hub;
+  bool offer(const frame_ptr& frame);  // false: full (the caller drops the subscriber)
+
+  stream_filter filter_;
+  channel channel_;
+  std::atomic<bool> dropped_{false};
+  std::atomic<bool> ended_{false};
+};
+
+// Thread-safe: publish() from any station strand, subscribe()/replay()/stats() from the api.
+// publish() never blocks on a subscriber and never waits for one.
+class fix_hub {
+ public:
+  explicit fix_hub(hub_options options = {});
+
+  void publish(const fix& value);
+  void publish(const station_event& event);
+
+  std::shared_ptr<subscription> subscribe(boost::asio::any_io_executor ex, stream_filter filter);
+
+  // The fix frames with seq > since of the stations the filter selects, oldest first per station,
+  // from memory; nullopt when memory does not reach back to `since` for some selected station
+  // (then the caller asks the store).
+  std::optional<std::vector<frame_ptr>> replay(const stream_filter& filter,
+                                               std::int64_t since) const;
+
+  // Shutdown: every subscription ends (next() returns nullptr); later subscribers end at once.
+  void close();
+
+  hub_stats stats() const;
+
+ private:
+  struct station_ring {
+    std::deque<frame_ptr> frames;
+    std::uint64_t fixes = 0;
+    std::int64_t last_seq = 0;
+  };
+  void fan_out(const frame_ptr& frame);
+
+  hub_options options_;
+  mutable std::mutex mutex_;
+  bool closed_ = false;
+  std::map<std::string, station_ring, std::less<>> rings_;
+  std::vector<std::weak_ptr<subscription>> subscribers_;
+  std::uint64_t fixes_ = 0;
+  std::uint64_t events_ = 0;
+  std::uint64_t dropped_ = 0;
+  std::array<std::uint64_t, latency_buckets.size() + 1> latency_counts_{};
+  double latency_sum_ = 0.0;
+};
+
+}  // namespace gyrorts::service
