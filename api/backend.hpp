@@ -31,26 +31,26 @@ using time_point = std::chrono::system_clock::time_point;
 // One station as GET /stations and GET /stations/{id} show it.
 struct station_view {
   std::string id;
-  std::string state;                         // service::to_string(station_state)
-  bool automatic = false;                    // automatic mode on
-  std::string target;                        // the target searched or tracked now, or empty
-  std::optional<service::setup_record> setup;    // the current set-up, if any
-  std::optional<service::fix> last_fix;          // the last fix published, if any
-  std::optional<drivers::identity> instrument;   // empty while never connected
+  std::string state;                            // service::to_string(station_state)
+  bool automatic = false;                       // automatic mode on
+  std::string target;                           // the target searched or tracked now, or empty
+  std::optional<service::setup_record> setup;   // the current set-up, if any
+  std::optional<service::fix> last_fix;         // the last fix published, if any
+  std::optional<drivers::identity> instrument;  // empty while never connected
 };
 
 struct health_view {
   bool database_up = false;
-  std::size_t db_queue_depth = 0;  // fixes waiting to be written (journal + batch)
+  std::size_t db_queue_depth = 0;      // fixes waiting to be written (journal + batch)
   std::vector<station_view> stations;  // only id and state are used by /health
 };
 
 // GET /tracks. The api validates the syntax (400) and ranges (422); the backend answers from the
 // store (oldest first, at most `limit`).
 struct track_query {
-  std::string target;                   // required
-  std::optional<std::string> station;   // optional filter
-  std::optional<time_point> from, to;   // inclusive bounds on the measurement epoch
+  std::string target;                  // required
+  std::optional<std::string> station;  // optional filter
+  std::optional<time_point> from, to;  // inclusive bounds on the measurement epoch
   std::size_t limit = 1000;
 };
 
@@ -64,12 +64,12 @@ struct analysis_query {
 // POST /stations/{id}/commands.
 struct command_request {
   std::string station;
-  std::string command;          // level, orient, search_control_point, accept, refuse, register,
-                                // search_target, track, stop, auto, manual, moved, reset
+  std::string command;  // level, orient, search_control_point, accept, refuse, register,
+                        // search_target, track, stop, auto, manual, moved, reset
   std::optional<std::string> target;  // search_target
-  nlohmann::json body;          // the whole request body (an object), for extra arguments
-  std::string role;             // "operator"
-  std::string actor;            // the token's name (never the token itself)
+  nlohmann::json body;                // the whole request body (an object), for extra arguments
+  std::string role;                   // "operator"
+  std::string actor;                  // the token's name (never the token itself)
 };
 
 // Thread-safety: every member may be called from any of the api's threads concurrently.

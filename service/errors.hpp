@@ -31,17 +31,28 @@ enum class errc : int {
 
 inline const char* errc_name(errc value) {
   switch (value) {
-    case errc::invalid_in_state: return "invalid_in_state";
-    case errc::unknown_station: return "unknown_station";
-    case errc::unknown_target: return "unknown_target";
-    case errc::unknown_id: return "unknown_id";
-    case errc::invalid_value: return "invalid_value";
-    case errc::malformed: return "malformed";
-    case errc::unauthorized: return "unauthorized";
-    case errc::forbidden: return "forbidden";
-    case errc::too_large: return "too_large";
-    case errc::db_unavailable: return "db_unavailable";
-    case errc::busy: return "busy";
+    case errc::invalid_in_state:
+      return "invalid_in_state";
+    case errc::unknown_station:
+      return "unknown_station";
+    case errc::unknown_target:
+      return "unknown_target";
+    case errc::unknown_id:
+      return "unknown_id";
+    case errc::invalid_value:
+      return "invalid_value";
+    case errc::malformed:
+      return "malformed";
+    case errc::unauthorized:
+      return "unauthorized";
+    case errc::forbidden:
+      return "forbidden";
+    case errc::too_large:
+      return "too_large";
+    case errc::db_unavailable:
+      return "db_unavailable";
+    case errc::busy:
+      return "busy";
   }
   return "unknown";
 }
@@ -51,17 +62,28 @@ class service_category_impl final : public boost::system::error_category {
   const char* name() const noexcept override { return "gyrorts.service"; }
   std::string message(int ev) const override {
     switch (static_cast<errc>(ev)) {
-      case errc::invalid_in_state: return "not valid in the current state";
-      case errc::unknown_station: return "unknown station";
-      case errc::unknown_target: return "unknown target";
-      case errc::unknown_id: return "unknown id";
-      case errc::invalid_value: return "invalid value";
-      case errc::malformed: return "malformed request";
-      case errc::unauthorized: return "missing or invalid token";
-      case errc::forbidden: return "the token's role does not allow this";
-      case errc::too_large: return "too large";
-      case errc::db_unavailable: return "database unavailable";
-      case errc::busy: return "busy";
+      case errc::invalid_in_state:
+        return "not valid in the current state";
+      case errc::unknown_station:
+        return "unknown station";
+      case errc::unknown_target:
+        return "unknown target";
+      case errc::unknown_id:
+        return "unknown id";
+      case errc::invalid_value:
+        return "invalid value";
+      case errc::malformed:
+        return "malformed request";
+      case errc::unauthorized:
+        return "missing or invalid token";
+      case errc::forbidden:
+        return "the token's role does not allow this";
+      case errc::too_large:
+        return "too large";
+      case errc::db_unavailable:
+        return "database unavailable";
+      case errc::busy:
+        return "busy";
     }
     return "unknown service error";
   }
@@ -77,7 +99,8 @@ inline boost::system::error_code make_error_code(errc value) {
 }
 
 // A failure: a code (of any category: service, geocom, asio, ...) and a message for humans
-// that says what exactly was wrong ("station s1 is in state tracking", "/0/northing: not a number").
+// that says what exactly was wrong ("station s1 is in state tracking", "/0/northing: not a
+// number").
 struct failure {
   boost::system::error_code code;
   std::string message;

@@ -18,6 +18,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gyrorts::service {
@@ -32,7 +33,8 @@ struct stream_frame {
   clock::time_point t;   // measurement epoch (fix) or event time (state)
   std::string text;      // the JSON message
 };
-using frame_ptr = std::shared_ptr<const stream_frame>;
+// (Not named frame_ptr: GCC 12 uses that name inside every coroutine frame, -Wshadow.)
+using shared_frame = std::shared_ptr<const stream_frame>;
 
 // Which frames a subscriber wants; an empty field matches everything. State frames are matched on
 // the station only.
@@ -63,8 +65,9 @@ struct hub_stats {
   std::uint64_t events = 0;
   std::uint64_t subscribers = 0;  // live now
   std::uint64_t dropped = 0;      // subscribers dropped for being slow, since start
-  std::array<std::uint64_t, latency_buckets.size() + 1> latency_counts{};  // last: +Inf
-  double latency_sum = 0.0;                                              // seconds
+  // latency_counts[i]: fixes with latency in (bucket i-1, bucket i]; the last one: above 5 s.
+  std::array<std::uint64_t, latency_buckets.size() + 1> latency_counts{};
+  double latency_sum = 0.0;  // seconds
   std::vector<station_stream_stats> stations;
 };
 
@@ -74,12 +77,12 @@ class fix_hub;
 // ever try-sends into the queue and drops the subscriber when it is full.
 class subscription {
  public:
-  using channel = boost::asio::experimental::concurrent_channel<void(boost::system::error_code,
-                                                                     frame_ptr)>;
+  using channel =
+      boost::asio::experimental::concurrent_channel<void(boost::system::error_code, shared_frame)>;
   subscription(boost::asio::any_io_executor ex, stream_filter filter, std::size_t capacity);
 
   // The next frame, or nullptr once the subscription ended (dropped, hub closed, or cancel()).
-  boost::asio::awaitable<frame_ptr> next();
+  boost::asio::awaitable<shared_frame> next();
   // True when the hub dropped this subscriber because its queue was full.
   bool dropped() const { return dropped_.load(); }
   // Ends the subscription (next() returns nullptr); the hub forgets it on its next publish.
@@ -88,7 +91,8 @@ class subscription {
 
  private:
   friend class fix_hub;
-  bool offer(const frame_ptr& frame);  // false: full (the caller drops the subscriber)
+  enum class offer_result : std::uint8_t { queued, full, ended };
+  offer_result offer(const shared_frame& frame);
 
   stream_filter filter_;
   channel channel_;
@@ -107,11 +111,10 @@ class fix_hub {
 
   std::shared_ptr<subscription> subscribe(boost::asio::any_io_executor ex, stream_filter filter);
 
-  // The fix frames with seq > since of the stations the filter selects, oldest first per station,
-  // from memory; nullopt when memory does not reach back to `since` for some selected station
-  // (then the caller asks the store).
-  std::optional<std::vector<frame_ptr>> replay(const stream_filter& filter,
-                                               std::int64_t since) const;
+  // The fix frames of `station` with seq > since (and of `target`, when not empty), oldest first,
+  // from memory; nullopt when memory does not reach back to `since` (then ask the store).
+  std::optional<std::vector<shared_frame>> replay(std::string_view station, std::string_view target,
+                                                  std::int64_t since) const;
 
   // Shutdown: every subscription ends (next() returns nullptr); later subscribers end at once.
   void close();
@@ -120,11 +123,11 @@ class fix_hub {
 
  private:
   struct station_ring {
-    std::deque<frame_ptr> frames;
+    std::deque<shared_frame> frames;
     std::uint64_t fixes = 0;
     std::int64_t last_seq = 0;
   };
-  void fan_out(const frame_ptr& frame);
+  void fan_out(const shared_frame& frame);
 
   hub_options options_;
   mutable std::mutex mutex_;

@@ -1,0 +1,181 @@
+// fix_hub.cpp: one serialisation per fix or event, a ring per station, non-blocking fan-out.
+#include "service/hub/fix_hub.hpp"
+
+#include "service/hub/fix_json.hpp"
+
+#include <boost/asio/as_tuple.hpp>
+#include <boost/asio/use_awaitable.hpp>
+
+#include <algorithm>
+#include <chrono>
+
+namespace gyrorts::service {
+
+bool stream_filter::matches(const stream_frame& frame) const {
+  if (!station.empty() && station != frame.station) return false;
+  if (frame.type == stream_frame::kind::fix && !target.empty() && target != frame.target)
+    return false;
+  return true;
+}
+
+subscription::subscription(boost::asio::any_io_executor ex, stream_filter filter,
+                           std::size_t capacity)
+    : filter_(std::move(filter)), channel_(std::move(ex), capacity) {}
+
+boost::asio::awaitable<shared_frame> subscription::next() {
+  if (ended_.load()) co_return nullptr;
+  auto [ec, frame] =
+      co_await channel_.async_receive(boost::asio::as_tuple(boost::asio::use_awaitable));
+  if (ec || ended_.load()) co_return nullptr;
+  co_return frame;
+}
+
+void subscription::cancel() {
+  ended_.store(true);
+  channel_.close();
+}
+
+subscription::offer_result subscription::offer(const shared_frame& frame) {
+  if (ended_.load()) return offer_result::ended;
+  if (channel_.try_send(boost::system::error_code{}, frame)) return offer_result::queued;
+  if (ended_.load()) return offer_result::ended;
+  return offer_result::full;
+}
+
+fix_hub::fix_hub(hub_options options) : options_(options) {}
+
+void fix_hub::publish(const fix& value) {
+  auto frame = std::make_shared<stream_frame>();
+  frame->type = stream_frame::kind::fix;
+  frame->station = value.station;
+  frame->target = value.target;
+  frame->seq = value.seq;
+  frame->t = value.measured_at;
+  frame->text = fix_to_json(value).dump();
+  const double latency =
+      std::max(0.0, std::chrono::duration<double>(clock::now() - value.measured_at).count());
+  const auto bucket = static_cast<std::size_t>(
+      std::lower_bound(latency_buckets.begin(), latency_buckets.end(), latency) -
+      latency_buckets.begin());
+  shared_frame shared = std::move(frame);
+
+  const std::lock_guard lock(mutex_);
+  ++fixes_;
+  ++latency_counts_[bucket];
+  latency_sum_ += latency;
+  auto it = rings_.find(value.station);
+  if (it == rings_.end()) it = rings_.emplace(value.station, station_ring{}).first;
+  station_ring& ring = it->second;
+  ring.frames.push_back(shared);
+  while (ring.frames.size() > options_.ring_capacity) ring.frames.pop_front();
+  ++ring.fixes;
+  ring.last_seq = std::max(ring.last_seq, value.seq);
+  fan_out(shared);
+}
+
+void fix_hub::publish(const station_event& event) {
+  auto frame = std::make_shared<stream_frame>();
+  frame->type = stream_frame::kind::state;
+  frame->station = event.station;
+  frame->t = event.t;
+  frame->text = event_to_json(event).dump();
+  shared_frame shared = std::move(frame);
+
+  const std::lock_guard lock(mutex_);
+  ++events_;
+  fan_out(shared);
+}
+
+// Called with mutex_ held. try_send never blocks: a full queue drops the subscriber.
+void fix_hub::fan_out(const shared_frame& frame) {
+  std::erase_if(subscribers_, [&](const std::weak_ptr<subscription>& weak) {
+    const auto sub = weak.lock();
+    if (!sub) return true;
+    if (!sub->filter_.matches(*frame)) return sub->ended_.load();
+    switch (sub->offer(frame)) {
+      case subscription::offer_result::queued:
+        return false;
+      case subscription::offer_result::ended:
+        return true;
+      case subscription::offer_result::full:
+        break;
+    }
+    sub->dropped_.store(true);
+    sub->cancel();
+    ++dropped_;
+    return true;
+  });
+}
+
+std::shared_ptr<subscription> fix_hub::subscribe(boost::asio::any_io_executor ex,
+                                                 stream_filter filter) {
+  auto sub = std::make_shared<subscription>(std::move(ex), std::move(filter),
+                                            std::max<std::size_t>(1, options_.subscriber_queue));
+  const std::lock_guard lock(mutex_);
+  if (closed_) {
+    sub->cancel();
+  } else {
+    subscribers_.push_back(sub);
+  }
+  return sub;
+}
+
+std::optional<std::vector<shared_frame>> fix_hub::replay(std::string_view station,
+                                                         std::string_view target,
+                                                         std::int64_t since) const {
+  const std::lock_guard lock(mutex_);
+  const auto it = rings_.find(station);
+  if (it == rings_.end()) return std::nullopt;
+  const station_ring& ring = it->second;
+  std::vector<shared_frame> out;
+  if (since >= ring.last_seq) return out;  // nothing missed
+  if (ring.frames.empty() || since < ring.frames.front()->seq - 1) return std::nullopt;
+  const auto first =
+      std::upper_bound(ring.frames.begin(), ring.frames.end(), since,
+                       [](std::int64_t s, const shared_frame& frame) { return s < frame->seq; });
+  for (auto f = first; f != ring.frames.end(); ++f) {
+    if (target.empty() || (*f)->target == target) out.push_back(*f);
+  }
+  return out;
+}
+
+void fix_hub::close() {
+  std::vector<std::shared_ptr<subscription>> live;
+  {
+    const std::lock_guard lock(mutex_);
+    closed_ = true;
+    for (const auto& weak : subscribers_) {
+      if (auto sub = weak.lock()) live.push_back(std::move(sub));
+    }
+    subscribers_.clear();
+  }
+  for (const auto& sub : live) sub->cancel();
+}
+
+hub_stats fix_hub::stats() const {
+  const auto horizon = clock::now() - std::chrono::seconds(10);
+  hub_stats out;
+  const std::lock_guard lock(mutex_);
+  out.fixes = fixes_;
+  out.events = events_;
+  out.dropped = dropped_;
+  out.latency_counts = latency_counts_;
+  out.latency_sum = latency_sum_;
+  for (const auto& weak : subscribers_) {
+    if (const auto sub = weak.lock(); sub && !sub->ended_.load()) ++out.subscribers;
+  }
+  for (const auto& [name, ring] : rings_) {
+    station_stream_stats s;
+    s.station = name;
+    s.fixes = ring.fixes;
+    s.last_seq = ring.last_seq;
+    std::size_t recent = 0;
+    for (auto f = ring.frames.rbegin(); f != ring.frames.rend() && (*f)->t >= horizon; ++f)
+      ++recent;
+    s.fix_rate_hz = static_cast<double>(recent) / 10.0;
+    out.stations.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace gyrorts::service
