@@ -1,6 +1,14 @@
 # geo: the pure geodetic and error-model library (angles, CRS via PROJ, reductions, adjustment).
 add_library(gyrorts_geo STATIC
   angles.cpp
+  crs.cpp
+  error_model.cpp
+  free_station.cpp
+  kalman.cpp
+  orientation.cpp
+  polar.cpp
+  reductions.cpp
+  statistics.cpp
 )
 target_include_directories(gyrorts_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gyrorts_geo
