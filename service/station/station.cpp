@@ -1,0 +1,358 @@
+// station.cpp: the station core: instructions, transitions, events, and the automatic mode.
+#include "service/station/station.hpp"
+
+#include "drivers/geocom/errc.hpp"
+#include "geo/angles.hpp"
+
+#include <boost/asio/bind_executor.hpp>
+#include <boost/asio/co_spawn.hpp>
+#include <boost/asio/detached.hpp>
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/redirect_error.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/use_awaitable.hpp>
+
+#include <algorithm>
+#include <iostream>
+
+namespace gyrorts::service {
+
+namespace asio = boost::asio;
+
+const control_point_config* catalogue::control_point(std::string_view id) const {
+  for (const auto& cp : control_points)
+    if (cp.id == id) return &cp;
+  return nullptr;
+}
+
+const target_config* catalogue::target(std::string_view id) const {
+  for (const auto& t : targets)
+    if (t.id == id) return &t;
+  return nullptr;
+}
+
+site_model site_model::make(const site_config& site, const station_config& station) {
+  site_model m{site.crs.empty() ? geo::crs::cgcs2000_zone(site.lat_deg, site.lon_deg)
+                                : geo::crs::from_definition(site.crs),
+               {},
+               0.0};
+  const auto at = m.grid.inverse(station.approx_northing, station.approx_easting);
+  const auto factors = m.grid.factors(at.lat_deg, at.lon_deg);
+  m.reduction.refraction_k = site.refraction_k;
+  m.reduction.earth_radius = site.earth_radius;
+  m.reduction.mean_height = site.mean_height;
+  m.reduction.grid_scale = factors.scale_factor;
+  m.convergence = factors.convergence;
+  return m;
+}
+
+station::station(asio::any_io_executor executor, station_config config, site_model site,
+                 std::shared_ptr<const catalogue> items,
+                 std::unique_ptr<drivers::instrument> instrument, station_sinks sinks,
+                 std::int64_t next_seq, std::int64_t next_setup_id)
+    : strand_(asio::make_strand(executor)),
+      config_(std::move(config)),
+      site_(std::move(site)),
+      instrument_(std::move(instrument)),
+      sinks_(std::move(sinks)),
+      automatic_(config_.automatic),
+      next_seq_(next_seq),
+      next_setup_id_(next_setup_id),
+      items_(std::move(items)) {
+  update_view();
+}
+
+void station::start() {
+  asio::dispatch(strand_, [self = shared_from_this()] { self->on_entered(); });
+}
+
+asio::awaitable<void> station::shutdown() {
+  co_await asio::dispatch(asio::bind_executor(strand_, asio::use_awaitable));
+  running_ = false;
+  ++generation_;
+  instrument_->close();
+  // Let the jobs see the closed link and finish, so nothing outlives the station's strand.
+  asio::steady_timer timer(strand_);
+  for (int i = 0; i < 200 && jobs_running_ > 0; ++i) {
+    timer.expires_after(std::chrono::milliseconds(10));
+    co_await timer.async_wait(asio::use_awaitable);
+  }
+}
+
+std::shared_ptr<const catalogue> station::items() const {
+  std::lock_guard lock(view_mutex_);
+  return items_;
+}
+
+void station::replace_catalogue(std::shared_ptr<const catalogue> items) {
+  std::lock_guard lock(view_mutex_);
+  items_ = std::move(items);
+}
+
+station_view_data station::view() const {
+  std::lock_guard lock(view_mutex_);
+  return view_;
+}
+
+void station::update_view() {
+  std::lock_guard lock(view_mutex_);
+  view_.state = state_;
+  view_.automatic = automatic_;
+  view_.target = current_target_id();
+}
+
+std::string station::current_target_id() const {
+  if (requested_target_) return *requested_target_;
+  if (config_.targets.empty()) return {};
+  return config_.targets[target_index_ % config_.targets.size()];
+}
+
+asio::awaitable<result<std::string>> station::command(std::string name,
+                                                      std::optional<std::string> target,
+                                                      std::string role, std::string actor) {
+  co_await asio::dispatch(asio::bind_executor(strand_, asio::use_awaitable));
+  const auto reply = [this]() -> result<std::string> {
+    return std::string(to_string(state_));
+  };
+  if (name == "auto" || name == "manual") {
+    automatic_ = name == "auto";
+    if (sinks_.on_event)
+      sinks_.on_event({station_event::kind::command, config_.id, clock::now(),
+                       std::string(to_string(state_)), std::string(to_string(state_)),
+                       "automatic mode " + std::string(automatic_ ? "on" : "off"), role});
+    update_view();
+    if (automatic_) decide();
+    co_return reply();
+  }
+  const auto event = parse_instruction(name);
+  if (!event) co_return failure(errc::invalid_value, "unknown command \"" + name + "\"");
+  auto applied = apply_instruction(*event, target, role, actor);
+  if (!applied) co_return applied.error();
+  co_return reply();
+}
+
+result<station_state> station::apply_instruction(station_event_kind event,
+                                                 const std::optional<std::string>& target,
+                                                 const std::string& role,
+                                                 const std::string& actor) {
+  const auto next = next_state(state_, event);
+  if (!next)
+    return failure(errc::invalid_in_state,
+                   "station " + config_.id + " is in state " + std::string(to_string(state_)) +
+                       ": \"" + std::string(to_string(event)) + "\" is not valid there");
+  const auto cat = items();
+  if (event == station_event_kind::search_target) {
+    const std::string id = target ? *target : current_target_id();
+    if (id.empty()) return failure(errc::invalid_value, "no target given and none configured");
+    if (!cat->target(id)) return failure(errc::unknown_target, "unknown target \"" + id + "\"");
+    requested_target_ = id;
+  } else if (target) {
+    return failure(errc::invalid_value, "\"target\" is only taken by search_target");
+  }
+  if ((event == station_event_kind::accept || event == station_event_kind::track) &&
+      (!found_verdict_ || !found_verdict_->valid)) {
+    return failure(
+        errc::invalid_value,
+        "the prism found is not " +
+            std::string(state_ == station_state::control_point_found ? "a valid control point"
+                                                                     : "the target asked for") +
+            ": " + (found_verdict_ ? found_verdict_->reason : "nothing measured"));
+  }
+  if (event == station_event_kind::register_setup && sights_.empty())
+    return failure(errc::invalid_value, "no control point has been registered yet");
+  register_now_ = event == station_event_kind::register_setup;
+
+  if (event == station_event_kind::refuse) {
+    if (state_ == station_state::control_point_found) {
+      ++control_point_failures_;
+    } else {
+      ++target_failures_;
+    }
+  }
+  if (event == station_event_kind::accept && state_ == station_state::target_found)
+    target_failures_ = 0;
+  if (event == station_event_kind::moved || event == station_event_kind::reset) forget_setup();
+  if (event == station_event_kind::reset) {
+    control_point_failures_ = 0;
+    target_failures_ = 0;
+  }
+  if (sinks_.on_event)
+    sinks_.on_event({station_event::kind::command, config_.id, clock::now(),
+                     std::string(to_string(state_)), std::string(to_string(*next)),
+                     std::string(to_string(event)) + (actor.empty() ? "" : " by " + actor), role});
+  enter(*next, std::string(to_string(event)) + " (" + role + ")");
+  return *next;
+}
+
+void station::respond(std::uint64_t generation, station_event_kind event, std::string reason) {
+  if (!current(generation)) return;
+  const auto next = next_state(state_, event);
+  if (!next) {
+    publish_fault("response " + std::string(to_string(event)) + " not valid in " +
+                  std::string(to_string(state_)) + ": " + reason);
+    return;
+  }
+  enter(*next, std::string(to_string(event)) + ": " + reason);
+}
+
+void station::enter(station_state next, std::string reason) {
+  const auto from = state_;
+  state_ = next;
+  ++generation_;
+  if (next != station_state::control_point_found && next != station_state::target_found)
+    found_verdict_.reset();
+  if (next == station_state::tracking) tracking_since_ = std::chrono::steady_clock::now();
+  update_view();
+  if (sinks_.on_event)
+    sinks_.on_event({station_event::kind::state_change, config_.id, clock::now(),
+                     std::string(to_string(from)), std::string(to_string(next)), reason, ""});
+  on_entered();
+}
+
+void station::forget_setup() {
+  setup_.reset();
+  sights_.clear();
+  next_control_point_ = 0;
+  omega_gyro_.reset();
+  reacquiring_ = false;
+  std::lock_guard lock(view_mutex_);
+  view_.setup.reset();
+}
+
+void station::publish_fault(std::string reason) {
+  if (sinks_.on_event)
+    sinks_.on_event({station_event::kind::fault, config_.id, clock::now(),
+                     std::string(to_string(state_)), std::string(to_string(state_)),
+                     std::move(reason), ""});
+}
+
+void station::spawn(awaitable job) {
+  ++jobs_running_;
+  asio::co_spawn(strand_, std::move(job), [self = shared_from_this()](std::exception_ptr e) {
+    --self->jobs_running_;
+    if (!e) return;
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& ex) {
+      self->publish_fault(std::string("job failed: ") + ex.what());
+    }
+  });
+}
+
+void station::on_entered() {
+  if (!running_) return;
+  const auto g = generation_;
+  switch (state_) {
+    case station_state::disconnected:
+      spawn(connect_job(g));
+      return;
+    case station_state::levelling:
+      spawn(level_job(g));
+      return;
+    case station_state::orienting:
+      spawn(orient_job(g));
+      return;
+    case station_state::searching_control_point:
+      spawn(search_control_point_job(g));
+      return;
+    case station_state::registering_control_point:
+      spawn(register_job(g));
+      return;
+    case station_state::searching_target:
+      spawn(search_target_job(g));
+      return;
+    case station_state::tracking:
+      spawn(track_job(g));
+      return;
+    default:
+      decide();
+  }
+}
+
+bool station::is_link_error(const boost::system::error_code& ec) const {
+  if (ec.category() == geocom::client_category()) {
+    const auto c = static_cast<geocom::client_errc>(ec.value());
+    return c == geocom::client_errc::link_down || c == geocom::client_errc::not_connected ||
+           c == geocom::client_errc::connect_failed || c == geocom::client_errc::timeout;
+  }
+  return !instrument_->is_connected();
+}
+
+void station::fail_job(std::uint64_t generation, const boost::system::error_code& ec,
+                       station_event_kind on_other, std::string what) {
+  if (!current(generation)) return;
+  if (is_link_error(ec)) {
+    instrument_->close();
+    publish_fault(what + ": " + ec.message());
+    respond(generation, station_event_kind::link_lost, what + ": " + ec.message());
+    return;
+  }
+  respond(generation, on_other, what + ": " + ec.message());
+}
+
+// The automatic mode: in each waiting state, the instruction an operator would give.
+void station::decide() {
+  if (!automatic_ || !running_) return;
+  const auto g = generation_;
+  std::chrono::milliseconds delay{0};
+  std::optional<station_event_kind> next;
+  switch (state_) {
+    case station_state::idle:
+      next = station_event_kind::level;
+      delay = std::chrono::milliseconds(1000 * std::min(setup_failures_, 30));
+      break;
+    case station_state::ready_for_control_point:
+      if (control_point_failures_ >= config_.max_control_point_failures) {
+        next = station_event_kind::gave_up;
+      } else if (config_.setup_method == "free_station" &&
+                 next_control_point_ >= config_.control_points.size() && !sights_.empty()) {
+        next = station_event_kind::register_setup;
+      } else {
+        next = station_event_kind::search_control_point;
+        delay = std::chrono::milliseconds(500 * std::min(control_point_failures_, 8));
+      }
+      break;
+    case station_state::control_point_found:
+    case station_state::target_found:
+      next = (found_verdict_ && found_verdict_->valid) ? station_event_kind::accept
+                                                       : station_event_kind::refuse;
+      break;
+    case station_state::set_up:
+      if (config_.targets.empty() && !requested_target_) return;
+      next = station_event_kind::search_target;
+      delay = std::chrono::milliseconds(std::min(250 << std::min(target_failures_, 7), 30000));
+      if (target_failures_ == 0) delay = std::chrono::milliseconds(0);
+      break;
+    case station_state::target_lost:
+      next = station_event_kind::search_target;
+      delay = std::chrono::milliseconds(std::min(1000 << std::min(target_failures_, 5), 30000));
+      break;
+    case station_state::alert:
+      next = station_event_kind::reset;
+      delay = std::chrono::seconds(60);
+      break;
+    default:
+      return;
+  }
+  spawn([](std::shared_ptr<station> self, std::uint64_t generation, station_event_kind event,
+           std::chrono::milliseconds wait) -> awaitable {
+    if (wait.count() > 0) co_await self->wait_for(wait);
+    if (!self->current(generation) || !self->automatic_) co_return;
+    if (event == station_event_kind::gave_up) {
+      self->respond(generation, event,
+                    std::to_string(self->control_point_failures_) + " control point failures");
+      co_return;
+    }
+    auto applied = self->apply_instruction(event, std::nullopt, "auto", "");
+    if (!applied) self->publish_fault("automatic mode: " + applied.error().message);
+  }(shared_from_this(), g, *next, delay));
+}
+
+asio::awaitable<void> station::wait_for(std::chrono::steady_clock::duration d) {
+  asio::steady_timer timer(strand_);
+  timer.expires_after(d);
+  boost::system::error_code ec;
+  co_await timer.async_wait(asio::redirect_error(asio::use_awaitable, ec));
+}
+
+}  // namespace gyrorts::service

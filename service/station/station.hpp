@@ -1,0 +1,165 @@
+// station.hpp: one gyro RTS station: its state machine, its jobs on a strand, and automatic mode.
+#pragma once
+
+#include "drivers/instrument.hpp"
+#include "geo/crs.hpp"
+#include "geo/error_model.hpp"
+#include "geo/free_station.hpp"
+#include "geo/kalman.hpp"
+#include "geo/polar.hpp"
+#include "service/config/config.hpp"
+#include "service/errors.hpp"
+#include "service/fix.hpp"
+#include "service/setup_record.hpp"
+#include "service/station/state_machine.hpp"
+#include "service/station/validation.hpp"
+#include "service/station_event.hpp"
+
+#include <boost/asio/any_io_executor.hpp>
+#include <boost/asio/awaitable.hpp>
+#include <boost/asio/strand.hpp>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gyrorts::service {
+
+// Where a station's results go. Called on the station's strand; must not block.
+struct station_sinks {
+  std::function<void(const fix&)> on_fix;
+  std::function<void(const station_event&)> on_event;
+  std::function<void(const setup_record&)> on_setup;
+};
+
+// The control points and targets, replaced as a whole when the API changes them.
+struct catalogue {
+  std::vector<control_point_config> control_points;
+  std::vector<target_config> targets;
+  const control_point_config* control_point(std::string_view id) const;
+  const target_config* target(std::string_view id) const;
+};
+
+// Reductions and convergence at the site, computed once from the configuration.
+struct site_model {
+  geo::crs grid;
+  geo::reduction_params reduction;  // grid_scale at the station's approximate position
+  double convergence = 0.0;         // rad, at the station
+  static site_model make(const site_config& site, const station_config& station);
+};
+
+struct station_view_data {
+  station_state state = station_state::disconnected;
+  bool automatic = false;
+  std::string target;
+  std::optional<setup_record> setup;
+  std::optional<fix> last_fix;
+  std::optional<drivers::identity> instrument;
+};
+
+class station : public std::enable_shared_from_this<station> {
+ public:
+  station(boost::asio::any_io_executor executor, station_config config, site_model site,
+          std::shared_ptr<const catalogue> items, std::unique_ptr<drivers::instrument> instrument,
+          station_sinks sinks, std::int64_t next_seq, std::int64_t next_setup_id);
+
+  const std::string& id() const { return config_.id; }
+  void start();
+  // Stops every job and closes the instrument; the station can not be restarted.
+  boost::asio::awaitable<void> shutdown();
+
+  // An instruction from the API (role "operator") or anything else that speaks for a person.
+  // Runs on the station's strand; answers with the state after it.
+  boost::asio::awaitable<result<std::string>> command(std::string name,
+                                                      std::optional<std::string> target,
+                                                      std::string role, std::string actor);
+
+  void replace_catalogue(std::shared_ptr<const catalogue> items);
+  station_view_data view() const;
+
+ private:
+  using strand_type = boost::asio::strand<boost::asio::any_io_executor>;
+  using awaitable = boost::asio::awaitable<void>;
+
+  // Core (station.cpp).
+  result<station_state> apply_instruction(station_event_kind event,
+                                          const std::optional<std::string>& target,
+                                          const std::string& role, const std::string& actor);
+  void respond(std::uint64_t generation, station_event_kind event, std::string reason);
+  void enter(station_state next, std::string reason);
+  void on_entered();
+  void decide();
+  void publish_fault(std::string reason);
+  void forget_setup();
+  bool current(std::uint64_t generation) const { return generation == generation_ && running_; }
+  void spawn(awaitable job);
+  std::shared_ptr<const catalogue> items() const;
+  std::string current_target_id() const;
+  void update_view();
+  bool is_link_error(const boost::system::error_code& ec) const;
+  void fail_job(std::uint64_t generation, const boost::system::error_code& ec,
+                station_event_kind on_other, std::string what);
+
+  // Set-up jobs (station_setup_jobs.cpp).
+  awaitable connect_job(std::uint64_t generation);
+  awaitable level_job(std::uint64_t generation);
+  awaitable orient_job(std::uint64_t generation);
+  awaitable search_control_point_job(std::uint64_t generation);
+  awaitable register_job(std::uint64_t generation);
+  geo::sigma_model sigma_for(const control_point_config* cp) const;
+  void finish_setup(const geo::station_setup& setup, std::string method, std::string residuals,
+                    double sigma0, std::string quality);
+
+  // Measuring jobs (station_tracking.cpp).
+  awaitable search_target_job(std::uint64_t generation);
+  awaitable track_job(std::uint64_t generation);
+  awaitable wait_for(std::chrono::steady_clock::duration d);
+  boost::asio::awaitable<drivers::result<drivers::measurement>> search_and_measure(double hz,
+                                                                                   double v,
+                                                                                   double window);
+  double expected_height(const target_config& target) const;
+  void publish_fix(const drivers::measurement& m, const target_config& target,
+                   const geo::polar_fix& pf);
+
+  strand_type strand_;
+  station_config config_;
+  site_model site_;
+  std::unique_ptr<drivers::instrument> instrument_;
+  station_sinks sinks_;
+
+  // Owned by the strand.
+  station_state state_ = station_state::disconnected;
+  std::uint64_t generation_ = 0;
+  bool running_ = true;
+  bool automatic_ = true;
+  int control_point_failures_ = 0;
+  int target_failures_ = 0;
+  int setup_failures_ = 0;
+  bool register_now_ = false;
+  std::int64_t setup_id_ = 0;
+  bool reacquiring_ = false;
+  std::size_t target_index_ = 0;
+  std::optional<std::string> requested_target_;
+  std::optional<double> omega_gyro_;
+  std::optional<drivers::level_status> level_;
+  std::size_t next_control_point_ = 0;
+  std::vector<geo::control_sight> sights_;
+  std::optional<geo::polar_observation> found_sight_;
+  std::optional<verdict> found_verdict_;
+  std::optional<geo::station_setup> setup_;
+  std::map<std::string, geo::cv_kalman> filters_;
+  std::int64_t next_seq_;
+  std::int64_t next_setup_id_;
+  std::chrono::steady_clock::time_point tracking_since_;
+  std::size_t jobs_running_ = 0;
+
+  mutable std::mutex view_mutex_;  // guards the two below, read from any thread
+  station_view_data view_;
+  std::shared_ptr<const catalogue> items_;
+};
+
+}  // namespace gyrorts::service

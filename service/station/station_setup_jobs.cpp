@@ -1,0 +1,254 @@
+// station_setup_jobs.cpp: the set-up stage's jobs: connect, level, orient, search and register.
+#include "service/station/station.hpp"
+
+#include "geo/angles.hpp"
+#include "geo/orientation.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+namespace gyrorts::service {
+
+namespace asio = boost::asio;
+
+asio::awaitable<void> station::connect_job(std::uint64_t g) {
+  auto backoff = std::chrono::milliseconds(250);
+  bool reported = false;
+  while (current(g)) {
+    auto connected = co_await instrument_->connect();
+    if (!current(g)) co_return;
+    if (connected) {
+      auto who = co_await instrument_->identify();
+      if (!current(g)) co_return;
+      if (who) {
+        std::lock_guard lock(view_mutex_);
+        view_.instrument = *who;
+      }
+      respond(g, station_event_kind::connected,
+              who ? "instrument " + who->name + " " + who->serial : "instrument connected");
+      co_return;
+    }
+    if (!reported) publish_fault("cannot connect: " + connected.error().message());
+    reported = true;
+    co_await wait_for(backoff);
+    backoff = std::min(backoff * 2, std::chrono::milliseconds(10000));
+  }
+}
+
+asio::awaitable<void> station::level_job(std::uint64_t g) {
+  auto status = co_await instrument_->level();
+  if (!current(g)) co_return;
+  if (!status) {
+    ++setup_failures_;
+    fail_job(g, status.error(), station_event_kind::level_failed, "levelling");
+    co_return;
+  }
+  if (!status->level) {
+    ++setup_failures_;
+    respond(g, station_event_kind::level_failed, "tilt outside the compensator's range");
+    co_return;
+  }
+  level_ = *status;
+  char text[96];
+  std::snprintf(text, sizeof text, "tilt %.1f\" x %.1f\"",
+                geo::rad_to_arcsec(status->cross_tilt_rad),
+                geo::rad_to_arcsec(status->length_tilt_rad));
+  respond(g, station_event_kind::levelled, text);
+}
+
+asio::awaitable<void> station::orient_job(std::uint64_t g) {
+  auto seek = co_await instrument_->north_seek();
+  if (!current(g)) co_return;
+  if (!seek) {
+    ++setup_failures_;
+    fail_job(g, seek.error(), station_event_kind::orient_failed, "north seek");
+    co_return;
+  }
+  const double omega = geo::orientation_from_gyro(seek->hz, seek->gyro_azimuth,
+                                                  geo::arcsec_to_rad(config_.gyro_constant_arcsec),
+                                                  site_.convergence);
+  omega_gyro_ = omega;
+  setup_failures_ = 0;
+  char text[128];
+  std::snprintf(text, sizeof text, "omega %.6f deg (convergence %.2f\", gyro constant %.2f\")",
+                geo::rad_to_deg(omega), geo::rad_to_arcsec(site_.convergence),
+                config_.gyro_constant_arcsec);
+  respond(g, station_event_kind::oriented, text);
+}
+
+geo::sigma_model station::sigma_for(const control_point_config* cp) const {
+  geo::sigma_model s;
+  s.angle = geo::arcsec_to_rad(config_.instrument.angle_sigma_arcsec);
+  s.distance_a = config_.instrument.distance_sigma_mm / 1000.0;
+  s.distance_b_ppm = config_.instrument.distance_sigma_ppm;
+  s.gyro = geo::arcsec_to_rad(config_.gyro_sigma_arcsec);
+  if (cp) {
+    s.control_point_horizontal = std::max(cp->sigma.northing, cp->sigma.easting);
+    s.control_point_height = cp->sigma.height;
+  }
+  return s;
+}
+
+asio::awaitable<void> station::search_control_point_job(std::uint64_t g) {
+  const auto cat = items();
+  const auto& ids = config_.control_points;
+  const std::string id = ids[next_control_point_ % ids.size()];
+  const auto* cp = cat->control_point(id);
+  if (!cp || !omega_gyro_) {
+    ++control_point_failures_;
+    respond(g, station_event_kind::not_found,
+            cp ? "not oriented" : "control point " + id + " is no longer configured");
+    co_return;
+  }
+  const geo::grid_point approx{config_.approx_northing, config_.approx_easting,
+                               config_.approx_height};
+  const auto expected =
+      expect_sight(approx, config_.instrument_height, {cp->northing, cp->easting, cp->height},
+                   cp->reflector_height, *omega_gyro_);
+  auto prism = co_await instrument_->set_prism_constant(cp->prism_constant);
+  if (!current(g)) co_return;
+  if (!prism) {
+    fail_job(g, prism.error(), station_event_kind::not_found, "prism constant");
+    co_return;
+  }
+  // The window covers the station's approximate-position tolerance as seen at that distance.
+  const double window =
+      geo::deg_to_rad(config_.search_window_deg) +
+      2.0 * std::atan2(config_.approx_tolerance, std::max(expected.horizontal, 1.0));
+  auto m = co_await search_and_measure(expected.hz, expected.v, window);
+  if (!current(g)) co_return;
+  if (!m || !m->slope) {
+    ++control_point_failures_;
+    if (!m) {
+      fail_job(g, m.error(), station_event_kind::not_found, "searching control point " + id);
+    } else {
+      respond(g, station_event_kind::not_found, "no distance to control point " + id);
+    }
+    co_return;
+  }
+  found_sight_ = geo::polar_observation{m->hz, m->v, *m->slope};
+  found_verdict_ = validate_control_point(config_, *cp, *omega_gyro_, *found_sight_);
+  respond(g, station_event_kind::found,
+          "control point " + id + (found_verdict_->valid ? " valid: " : " refused: ") +
+              found_verdict_->reason);
+}
+
+asio::awaitable<void> station::register_job(std::uint64_t g) {
+  const auto cat = items();
+  if (!register_now_) {
+    const std::string id =
+        config_.control_points[next_control_point_ % config_.control_points.size()];
+    const auto* cp = cat->control_point(id);
+    if (!cp || !found_sight_) {
+      respond(g, station_event_kind::register_failed, "control point " + id + " not available");
+      co_return;
+    }
+    // Register the accepted point from the mean of three measurements.
+    double hz_sum = 0.0, v_sum = 0.0, s_sum = 0.0;
+    int n = 0;
+    for (int i = 0; i < 3; ++i) {
+      auto m = co_await instrument_->measure();
+      if (!current(g)) co_return;
+      if (!m) {
+        fail_job(g, m.error(), station_event_kind::register_failed, "measuring " + id);
+        co_return;
+      }
+      if (!m->slope) continue;
+      hz_sum += geo::angle_difference(m->hz, found_sight_->hz);
+      v_sum += m->v;
+      s_sum += *m->slope;
+      ++n;
+    }
+    if (n == 0) {
+      respond(g, station_event_kind::register_failed, "no distance to " + id);
+      co_return;
+    }
+    geo::control_sight sight;
+    sight.id = id;
+    sight.control_point = {cp->northing, cp->easting, cp->height};
+    sight.control_point_cov =
+        Eigen::Vector3d(cp->sigma.northing * cp->sigma.northing,
+                        cp->sigma.easting * cp->sigma.easting, cp->sigma.height * cp->sigma.height)
+            .asDiagonal();
+    sight.observation = {geo::normalize_2pi(found_sight_->hz + hz_sum / n), v_sum / n, s_sum / n};
+    sight.reflector_height = cp->reflector_height;
+    sights_.push_back(sight);
+    ++next_control_point_;
+    const bool more = config_.setup_method == "free_station" &&
+                      next_control_point_ < config_.control_points.size();
+    if (more) {
+      respond(g, station_event_kind::sight_registered,
+              "control point " + id + " registered (" + std::to_string(sights_.size()) + " of " +
+                  std::to_string(config_.control_points.size()) + ")");
+      co_return;
+    }
+  }
+  register_now_ = false;
+  const auto* first_cp = cat->control_point(sights_.front().id);
+  const auto sigma = sigma_for(first_cp);
+  if (sights_.size() == 1) {
+    const auto& s = sights_.front();
+    const auto setup = geo::backsight_setup(
+        s.control_point, s.observation, config_.instrument_height, s.reflector_height, *omega_gyro_,
+        site_.reduction, sigma, s.control_point_cov);
+    finish_setup(setup, "backsight", "[]", 1.0, "ok");
+    respond(g, station_event_kind::registered, "backsight on " + s.id);
+    co_return;
+  }
+  geo::free_station_options options;
+  options.gyro_omega = *omega_gyro_;
+  const auto solution =
+      geo::solve_free_station(sights_, config_.instrument_height, site_.reduction, sigma, options);
+  nlohmann::json residuals = nlohmann::json::array();
+  for (const auto& r : solution.residuals)
+    residuals.push_back({{"id", r.id},
+                         {"hz_arcsec", geo::rad_to_arcsec(r.hz)},
+                         {"distance", r.distance},
+                         {"height", r.height},
+                         {"normalised", {r.w_hz, r.w_distance, r.w_height}}});
+  if (solution.suspect) {
+    ++control_point_failures_;
+    sights_.clear();
+    next_control_point_ = 0;
+    respond(g, station_event_kind::register_failed,
+            "free station refused: control point " + *solution.suspect + " fails the blunder test");
+    co_return;
+  }
+  finish_setup(solution.setup, "free_station", residuals.dump(), solution.sigma0, "ok");
+  respond(g, station_event_kind::registered,
+          "free station on " + std::to_string(sights_.size()) + " control points, sigma0 " +
+              std::to_string(solution.sigma0));
+}
+
+void station::finish_setup(const geo::station_setup& setup, std::string method,
+                           std::string residuals, double sigma0, std::string quality) {
+  setup_ = setup;
+  control_point_failures_ = 0;
+  setup_id_ = next_setup_id_++;
+  setup_record record;
+  record.id = setup_id_;
+  record.station = config_.id;
+  record.t = clock::now();
+  record.northing = setup.station.northing;
+  record.easting = setup.station.easting;
+  record.height = setup.station.height;
+  record.omega = setup.omega;
+  record.convergence = site_.convergence;
+  record.gyro_constant = geo::arcsec_to_rad(config_.gyro_constant_arcsec);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      record.covariance[static_cast<std::size_t>(r * 4 + c)] = setup.covariance(r, c);
+  record.method = std::move(method);
+  record.residuals_json = std::move(residuals);
+  record.sigma0 = sigma0;
+  record.quality = std::move(quality);
+  {
+    std::lock_guard lock(view_mutex_);
+    view_.setup = record;
+  }
+  if (sinks_.on_setup) sinks_.on_setup(record);
+}
+
+}  // namespace gyrorts::service

@@ -1,0 +1,251 @@
+// station_tracking.cpp: the measuring stage's jobs: search a target (prediction first), track it.
+#include "service/station/station.hpp"
+
+#include "drivers/geocom/errc.hpp"
+#include "geo/angles.hpp"
+#include "geo/orientation.hpp"
+
+#include <boost/asio/redirect_error.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/use_awaitable.hpp>
+
+#include <cmath>
+
+namespace gyrorts::service {
+
+namespace asio = boost::asio;
+
+namespace {
+
+double seconds_since_epoch(clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
+// The instrument reports a lost prism (not a link or protocol problem).
+bool is_lost_prism(const boost::system::error_code& ec) {
+  if (ec.category() != geocom::rc_category()) return false;
+  const auto rc = static_cast<geocom::errc>(ec.value());
+  return rc == geocom::errc::aut_no_target || rc == geocom::errc::aut_no_lock ||
+         rc == geocom::errc::aut_multiple_targets || rc == geocom::errc::aut_accuracy ||
+         rc == geocom::errc::aut_timeout;
+}
+
+}  // namespace
+
+asio::awaitable<drivers::result<drivers::measurement>> station::search_and_measure(double hz,
+                                                                                   double v,
+                                                                                   double window) {
+  auto pointed = co_await instrument_->point_at(hz, v);
+  if (!pointed) co_return pointed.error();
+  const drivers::search_window w{0.5 * window, 0.5 * window};
+  auto searched = co_await instrument_->search(w);
+  if (!searched) co_return searched.error();
+  auto adjusted = co_await instrument_->fine_adjust(w);
+  if (!adjusted) co_return adjusted.error();
+  co_return co_await instrument_->measure();
+}
+
+asio::awaitable<void> station::search_target_job(std::uint64_t g) {
+  const auto cat = items();
+  const std::string id = current_target_id();
+  const auto* target = cat->target(id);
+  if (!target || !setup_) {
+    ++target_failures_;
+    respond(g, station_event_kind::not_found, target ? "not set up" : "unknown target " + id);
+    co_return;
+  }
+  const auto setup = *setup_;
+  const auto sigma = sigma_for(nullptr);
+  auto prism = co_await instrument_->set_prism_constant(target->prism_constant);
+  if (!current(g)) co_return;
+  if (!prism) {
+    fail_job(g, prism.error(), station_event_kind::not_found, "prism constant");
+    co_return;
+  }
+
+  struct attempt {
+    double hz, v, window;
+    const char* what;
+  };
+  std::vector<attempt> attempts;
+  const bool reacquire = reacquiring_;
+  reacquiring_ = false;
+  if (auto it = filters_.find(id); reacquire && it != filters_.end() && it->second.initialised()) {
+    const auto p = it->second.predicted_direction(setup, seconds_since_epoch(clock::now()),
+                                                  target->reflector_height, site_.reduction);
+    attempts.push_back({p.hz, p.v, geo::deg_to_rad(config_.reacquire_window_deg), "prediction"});
+  }
+  const auto expected =
+      expect_sight(setup.station, config_.instrument_height, target_expected_position(*target),
+                   target->reflector_height, setup.omega);
+  attempts.push_back(
+      {expected.hz, expected.v, geo::deg_to_rad(config_.search_window_deg), "configured window"});
+  // Last, the whole corridor as seen from the station.
+  const auto& r = target->region;
+  const auto a = expect_sight(setup.station, config_.instrument_height,
+                              {r.from_northing, r.from_easting, expected_height(*target)},
+                              target->reflector_height, setup.omega);
+  const auto b = expect_sight(setup.station, config_.instrument_height,
+                              {r.to_northing, r.to_easting, expected_height(*target)},
+                              target->reflector_height, setup.omega);
+  const double half_span = 0.5 * std::abs(geo::angle_difference(a.hz, b.hz));
+  const double mid = geo::normalize_2pi(b.hz + 0.5 * geo::angle_difference(a.hz, b.hz));
+  attempts.push_back(
+      {mid, expected.v, 2.0 * half_span + geo::deg_to_rad(config_.search_window_deg), "corridor"});
+
+  std::string last_reason = "nothing found";
+  for (std::size_t i = 0; i < attempts.size(); ++i) {
+    const auto& at = attempts[i];
+    auto m = co_await search_and_measure(at.hz, at.v, at.window);
+    if (!current(g)) co_return;
+    if (!m) {
+      if (is_link_error(m.error())) {
+        fail_job(g, m.error(), station_event_kind::not_found, "searching " + id);
+        co_return;
+      }
+      last_reason = std::string(at.what) + ": " + m.error().message();
+      continue;
+    }
+    if (!m->slope) {
+      last_reason = std::string(at.what) + ": no distance";
+      continue;
+    }
+    const geo::polar_observation obs{m->hz, m->v, *m->slope};
+    const auto pf = geo::compute_fix(setup, obs, target->reflector_height, site_.reduction, sigma);
+    auto v = validate_target(*target, pf.position, cat->control_points);
+    if (v.valid || i + 1 == attempts.size()) {
+      found_sight_ = obs;
+      found_verdict_ = verdict{v.valid, std::string(at.what) + ": " + v.reason};
+      respond(g, station_event_kind::found,
+              id + (v.valid ? " found by " : " refused after ") + found_verdict_->reason);
+      co_return;
+    }
+    last_reason = std::string(at.what) + ": " + v.reason;
+  }
+  ++target_failures_;
+  respond(g, reacquire ? station_event_kind::gave_up : station_event_kind::not_found,
+          id + ": " + last_reason);
+}
+
+double station::expected_height(const target_config& target) const {
+  return target_expected_position(target).height;
+}
+
+asio::awaitable<void> station::track_job(std::uint64_t g) {
+  const auto cat = items();
+  const std::string id = current_target_id();
+  const auto* target_ptr = cat->target(id);
+  if (!target_ptr || !setup_) {
+    respond(g, station_event_kind::lost, "nothing to track");
+    co_return;
+  }
+  const target_config target = *target_ptr;
+  const auto setup = *setup_;
+  const auto sigma = sigma_for(nullptr);
+  for (auto step : {0, 1, 2}) {
+    drivers::result<void> r =
+        step == 0   ? co_await instrument_->set_edm_mode(drivers::edm_mode::tracking_continuous)
+        : step == 1 ? co_await instrument_->lock_in()
+                    : co_await instrument_->start_tracking();
+    if (!current(g)) co_return;
+    if (!r) {
+      reacquiring_ = true;
+      fail_job(g, r.error(), station_event_kind::lost, "starting to track " + id);
+      co_return;
+    }
+  }
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / config_.rate_hz));
+  auto next = std::chrono::steady_clock::now();
+  asio::steady_timer timer(strand_);
+  int misses = 0;
+  std::optional<std::pair<double, double>> tilt_reference;
+  if (level_) tilt_reference = {level_->cross_tilt_rad, level_->length_tilt_rad};
+  const double tilt_limit = geo::arcsec_to_rad(config_.tilt_jump_arcsec);
+  while (current(g)) {
+    next += period;
+    const auto now = std::chrono::steady_clock::now();
+    if (next < now) next = now;
+    timer.expires_at(next);
+    boost::system::error_code ec;
+    co_await timer.async_wait(asio::redirect_error(asio::use_awaitable, ec));
+    if (!current(g)) co_return;
+    auto m = co_await instrument_->measure();
+    if (!current(g)) co_return;
+    if (!m) {
+      if (is_link_error(m.error())) {
+        fail_job(g, m.error(), station_event_kind::lost, "tracking " + id);
+        co_return;
+      }
+      if (is_lost_prism(m.error()) || ++misses >= 3) {
+        reacquiring_ = true;
+        respond(g, station_event_kind::lost, id + ": " + m.error().message());
+        co_return;
+      }
+      continue;
+    }
+    misses = 0;
+    if (!tilt_reference) tilt_reference = {m->cross_incline, m->length_incline};
+    const double jump = std::max(std::abs(m->cross_incline - tilt_reference->first),
+                                 std::abs(m->length_incline - tilt_reference->second));
+    if (jump > tilt_limit) {
+      forget_setup();
+      char text[96];
+      std::snprintf(text, sizeof text, "tilt jump of %.1f\": the support moved",
+                    geo::rad_to_arcsec(jump));
+      respond(g, station_event_kind::moved, text);
+      co_return;
+    }
+    if (!m->slope) continue;
+    const geo::polar_observation obs{m->hz, m->v, *m->slope};
+    publish_fix(*m, target,
+                geo::compute_fix(setup, obs, target.reflector_height, site_.reduction, sigma));
+    if (config_.track_duration.count() > 0 &&
+        std::chrono::steady_clock::now() - tracking_since_ >= config_.track_duration) {
+      co_await instrument_->stop_tracking();
+      if (!current(g)) co_return;
+      requested_target_.reset();
+      ++target_index_;
+      respond(g, station_event_kind::stop,
+              "tracked " + id + " for " + std::to_string(config_.track_duration.count()) +
+                  " s; next target " + current_target_id());
+      co_return;
+    }
+  }
+}
+
+void station::publish_fix(const drivers::measurement& m, const target_config& target,
+                          const geo::polar_fix& pf) {
+  fix f;
+  f.station = config_.id;
+  f.target = target.id;
+  f.setup_id = setup_id_;
+  f.seq = next_seq_++;
+  f.measured_at = m.measured_at;
+  f.received_at = m.received_at;
+  f.observation = {m.hz, m.v, m.slope.value_or(0.0)};
+  f.position = pf.position;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      f.covariance[static_cast<std::size_t>(r * 3 + c)] = pf.covariance(r, c);
+  if (m.rc_severity == drivers::severity::warning) f.quality |= quality_rc_warning;
+  auto it = filters_.find(target.id);
+  if (it == filters_.end()) {
+    geo::kalman_params params;
+    params.process_noise = config_.kalman_process_noise;
+    it = filters_.emplace(target.id, geo::cv_kalman(params)).first;
+  }
+  const auto update =
+      it->second.update(seconds_since_epoch(m.measured_at), pf.position, pf.covariance);
+  if (!update.accepted) f.quality |= quality_kalman_rejected;
+  const auto& state = it->second.state();
+  f.smoothed = state.position;
+  f.velocity = {state.velocity.x(), state.velocity.y(), state.velocity.z()};
+  {
+    std::lock_guard lock(view_mutex_);
+    view_.last_fix = f;
+  }
+  if (sinks_.on_fix) sinks_.on_fix(f);
+}
+
+}  // namespace gyrorts::service
