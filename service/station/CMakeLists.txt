@@ -5,4 +5,5 @@ target_sources(gyrorts_service PRIVATE
   station.cpp
   station_setup_jobs.cpp
   station_tracking.cpp
+  node_manager.cpp
 )

@@ -1,0 +1,67 @@
+// node_manager.cpp: creating, starting and stopping the stations; the shared catalogue.
+#include "service/station/node_manager.hpp"
+
+#include <boost/asio/co_spawn.hpp>
+#include <boost/asio/use_awaitable.hpp>
+
+namespace gyrorts::service {
+
+namespace asio = boost::asio;
+
+node_manager::node_manager(asio::any_io_executor executor, service_config config,
+                           instrument_factory make_instrument, result_sinks sinks)
+    : executor_(std::move(executor)),
+      config_(std::move(config)),
+      make_instrument_(std::move(make_instrument)),
+      sinks_(std::move(sinks)) {
+  items_ = std::make_shared<const catalogue>(catalogue{config_.control_points, config_.targets});
+  for (const auto& sc : config_.stations) {
+    station_sinks ss{sinks_.on_fix, sinks_.on_event, sinks_.on_setup};
+    const std::int64_t next_seq = (sinks_.last_seq ? sinks_.last_seq(sc.id) : 0) + 1;
+    const std::int64_t next_setup = (sinks_.last_setup_id ? sinks_.last_setup_id(sc.id) : 0) + 1;
+    stations_.push_back(std::make_shared<station>(executor_, sc, site_model::make(config_.site, sc),
+                                                  items_, make_instrument_(sc), ss, next_seq,
+                                                  next_setup));
+  }
+}
+
+void node_manager::start() {
+  for (const auto& s : stations_) s->start();
+}
+
+asio::awaitable<void> node_manager::shutdown() {
+  for (const auto& s : stations_) co_await s->shutdown();
+}
+
+std::shared_ptr<station> node_manager::find(std::string_view id) const {
+  for (const auto& s : stations_)
+    if (s->id() == id) return s;
+  return nullptr;
+}
+
+std::shared_ptr<const catalogue> node_manager::items() const {
+  std::lock_guard lock(mutex_);
+  return items_;
+}
+
+void node_manager::replace(std::shared_ptr<const catalogue> next) {
+  {
+    std::lock_guard lock(mutex_);
+    items_ = next;
+  }
+  for (const auto& s : stations_) s->replace_catalogue(next);
+}
+
+void node_manager::replace_control_points(std::vector<control_point_config> list) {
+  auto next = std::make_shared<catalogue>(*items());
+  next->control_points = std::move(list);
+  replace(std::move(next));
+}
+
+void node_manager::replace_targets(std::vector<target_config> list) {
+  auto next = std::make_shared<catalogue>(*items());
+  next->targets = std::move(list);
+  replace(std::move(next));
+}
+
+}  // namespace gyrorts::service

@@ -1,0 +1,64 @@
+// node_manager.hpp: the stations of one service, their shared catalogue, and where their results
+// go.
+#pragma once
+
+#include "service/config/config.hpp"
+#include "service/station/station.hpp"
+
+#include <boost/asio/any_io_executor.hpp>
+#include <boost/asio/awaitable.hpp>
+
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string_view>
+#include <vector>
+
+namespace gyrorts::service {
+
+using instrument_factory =
+    std::function<std::unique_ptr<drivers::instrument>(const station_config&)>;
+
+// Where the stations' results go besides the hub (the store); every call must not block.
+struct result_sinks {
+  std::function<void(const fix&)> on_fix;
+  std::function<void(const station_event&)> on_event;
+  std::function<void(const setup_record&)> on_setup;
+  // The last seq and set-up id used by a station (from the store and journal), so that numbers
+  // never repeat across restarts.
+  std::function<std::int64_t(std::string_view station)> last_seq;
+  std::function<std::int64_t(std::string_view station)> last_setup_id;
+};
+
+class node_manager {
+ public:
+  node_manager(boost::asio::any_io_executor executor, service_config config,
+               instrument_factory make_instrument, result_sinks sinks);
+
+  // Starts every station: each on its own strand with its own instrument connection; a station's
+  // failure never stops another.
+  void start();
+  boost::asio::awaitable<void> shutdown();
+
+  const service_config& config() const { return config_; }
+  std::vector<std::shared_ptr<station>> stations() const { return stations_; }
+  std::shared_ptr<station> find(std::string_view id) const;
+
+  std::shared_ptr<const catalogue> items() const;
+  // Replaces the catalogue for every station (validated by the caller).
+  void replace_control_points(std::vector<control_point_config> list);
+  void replace_targets(std::vector<target_config> list);
+
+ private:
+  void replace(std::shared_ptr<const catalogue> next);
+
+  boost::asio::any_io_executor executor_;
+  service_config config_;
+  instrument_factory make_instrument_;
+  result_sinks sinks_;
+  std::vector<std::shared_ptr<station>> stations_;
+  mutable std::mutex mutex_;
+  std::shared_ptr<const catalogue> items_;
+};
+
+}  // namespace gyrorts::service
