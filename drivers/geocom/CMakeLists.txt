@@ -3,4 +3,10 @@ target_sources(gyrorts_drivers PRIVATE
   codec.cpp
   errc.cpp
   rpc.cpp
+  typed_reply.cpp
+  rpc_com.cpp
+  rpc_tmc.cpp
+  rpc_aut.cpp
+  rpc_bap_mot.cpp
+  rpc_vendor.cpp
 )

@@ -5,6 +5,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 namespace gyrorts::geocom::rpc {
 
@@ -69,10 +70,23 @@ inline constexpr std::uint32_t gyr_get_north_seek_result = 31002;
 inline constexpr std::uint32_t lev_get_status = 31003;
 inline constexpr std::uint32_t lev_start_levelling = 31004;
 
+// Signatures: comma-separated "name:type" with type d (double), l (long), b (bool 0/1),
+// s (string) or h (hex bytes); `returns` lists the parameters after the rc.
 struct rpc_info {
   std::uint32_t number;
-  std::string_view name;  // GeoCOM spelling, e.g. "TMC_GetFullMeas"
+  std::string_view name;     // GeoCOM spelling, e.g. "TMC_GetFullMeas"
+  std::string_view params;   // e.g. "wait_ms:l,incline_prg:l"
+  std::string_view returns;  // e.g. "hz:d,v:d,..."
 };
+
+struct field {
+  std::string_view name;
+  char type;  // 'd', 'l', 'b', 's' or 'h'
+};
+// Splits a signature into its fields (an empty signature has none).
+std::vector<field> fields_of(std::string_view signature);
+// The table entry of an RPC, or nullptr.
+const rpc_info* find(std::uint32_t number);
 
 // Every RPC above, sorted by number.
 std::span<const rpc_info> all();
