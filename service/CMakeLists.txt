@@ -10,7 +10,7 @@ target_link_libraries(gyrorts_service
   PRIVATE gyrorts_warnings)
 
 # Each subfolder appends its sources to gyrorts_service with target_sources().
-foreach(sub station store config hub)
+foreach(sub station store config hub analysis)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
