@@ -1,0 +1,209 @@
+// service_backend.cpp: the api's view of the running service.
+#include "api/service_backend.hpp"
+
+#include "geo/crs.hpp"
+#include "service/analysis/track_analysis.hpp"
+#include "service/config/config.hpp"
+
+#include <boost/asio/co_spawn.hpp>
+#include <boost/asio/use_awaitable.hpp>
+
+namespace gyrorts::api {
+
+namespace asio = boost::asio;
+using service::errc;
+using service::failure;
+
+service_backend::service_backend(asio::any_io_executor blocking_executor,
+                                 service::node_manager& nodes, service::fix_hub& hub,
+                                 store_queries store)
+    : blocking_(std::move(blocking_executor)), nodes_(nodes), hub_(hub), store_(std::move(store)) {
+  const auto& site = nodes_.config().site;
+  const auto grid = site.crs.empty() ? geo::crs::cgcs2000_zone(site.lat_deg, site.lon_deg)
+                                     : geo::crs::from_definition(site.crs);
+  crs_ = grid.epsg() ? "EPSG:" + std::to_string(grid.epsg()) : grid.definition();
+}
+
+template <class T, class F>
+asio::awaitable<result<T>> service_backend::blocking(F&& call) {
+  co_return co_await asio::co_spawn(
+      blocking_,
+      [call = std::forward<F>(call)]() -> asio::awaitable<result<T>> {
+        try {
+          co_return call();
+        } catch (const std::exception& e) {
+          co_return failure(errc::db_unavailable, e.what());
+        }
+      },
+      asio::use_awaitable);
+}
+
+station_view service_backend::view_of(const service::station& s) const {
+  const auto data = s.view();
+  station_view v;
+  v.id = s.id();
+  v.state = std::string(service::to_string(data.state));
+  v.automatic = data.automatic;
+  v.target = data.target;
+  v.setup = data.setup;
+  v.last_fix = data.last_fix;
+  v.instrument = data.instrument;
+  return v;
+}
+
+health_view service_backend::health() {
+  health_view h;
+  h.database_up = store_.database_up ? store_.database_up() : false;
+  h.db_queue_depth = store_.queue_depth ? store_.queue_depth() : 0;
+  h.stations = stations();
+  return h;
+}
+
+std::vector<station_view> service_backend::stations() {
+  std::vector<station_view> out;
+  for (const auto& s : nodes_.stations()) out.push_back(view_of(*s));
+  return out;
+}
+
+result<station_view> service_backend::station(std::string_view id) {
+  const auto s = nodes_.find(id);
+  if (!s) return failure(errc::unknown_station, "unknown station \"" + std::string(id) + "\"");
+  return view_of(*s);
+}
+
+asio::awaitable<result<std::vector<service::station_event>>> service_backend::station_events(
+    std::string_view id, std::size_t limit) {
+  if (!nodes_.find(id))
+    co_return failure(errc::unknown_station, "unknown station \"" + std::string(id) + "\"");
+  if (!store_.events) co_return failure(errc::db_unavailable, "no database configured");
+  co_return co_await blocking<std::vector<service::station_event>>(
+      [this, station = std::string(id), limit] { return store_.events(station, limit); });
+}
+
+asio::awaitable<result<std::string>> service_backend::command(const command_request& request) {
+  const auto s = nodes_.find(request.station);
+  if (!s) co_return failure(errc::unknown_station, "unknown station \"" + request.station + "\"");
+  co_return co_await s->command(request.command, request.target, request.role, request.actor);
+}
+
+nlohmann::json service_backend::control_points() {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& cp : nodes_.items()->control_points) out.push_back(service::to_json(cp));
+  return out;
+}
+
+nlohmann::json service_backend::targets() {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& t : nodes_.items()->targets) out.push_back(service::to_json(t));
+  return out;
+}
+
+namespace {
+
+template <class T, class Parse>
+result<std::vector<T>> parse_list(const nlohmann::json& list, Parse parse) {
+  if (!list.is_array()) return failure(errc::malformed, "the body must be a JSON array");
+  try {
+    return parse(list, "");
+  } catch (const service::config_error& e) {
+    return failure(errc::invalid_value, e.what());
+  }
+}
+
+}  // namespace
+
+asio::awaitable<result<nlohmann::json>> service_backend::put_control_points(
+    const nlohmann::json& list) {
+  auto parsed = parse_list<service::control_point_config>(list, service::parse_control_points);
+  if (!parsed) co_return parsed.error();
+  for (const auto& s : nodes_.config().stations)
+    for (const auto& id : s.control_points) {
+      bool present = false;
+      for (const auto& cp : *parsed) present = present || cp.id == id;
+      if (!present)
+        co_return failure(errc::invalid_value,
+                          "control point \"" + id + "\" is used by station " + s.id);
+    }
+  nodes_.replace_control_points(std::move(*parsed));
+  co_return control_points();
+}
+
+asio::awaitable<result<nlohmann::json>> service_backend::put_targets(const nlohmann::json& list) {
+  auto parsed = parse_list<service::target_config>(list, service::parse_targets);
+  if (!parsed) co_return parsed.error();
+  for (const auto& s : nodes_.config().stations)
+    for (const auto& id : s.targets) {
+      bool present = false;
+      for (const auto& t : *parsed) present = present || t.id == id;
+      if (!present)
+        co_return failure(errc::invalid_value, "target \"" + id + "\" is used by station " + s.id);
+    }
+  nodes_.replace_targets(std::move(*parsed));
+  co_return targets();
+}
+
+asio::awaitable<result<std::vector<service::setup_record>>> service_backend::setups(
+    std::optional<std::string> station) {
+  if (station && !nodes_.find(*station))
+    co_return failure(errc::unknown_station, "unknown station \"" + *station + "\"");
+  if (!store_.setups) co_return failure(errc::db_unavailable, "no database configured");
+  co_return co_await blocking<std::vector<service::setup_record>>(
+      [this, station] { return store_.setups(station); });
+}
+
+asio::awaitable<result<std::vector<service::fix>>> service_backend::tracks(
+    const track_query& query) {
+  if (!nodes_.items()->target(query.target))
+    co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");
+  if (!store_.tracks) co_return failure(errc::db_unavailable, "no database configured");
+  co_return co_await blocking<std::vector<service::fix>>(
+      [this, query] { return store_.tracks(query); });
+}
+
+asio::awaitable<result<nlohmann::json>> service_backend::analysis(const analysis_query& query) {
+  if (!nodes_.items()->target(query.target))
+    co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");
+  if (!query.truth)
+    co_return failure(errc::invalid_value, "give truth_northing, truth_easting and truth_height");
+  track_query tq;
+  tq.target = query.target;
+  tq.from = query.from;
+  tq.to = query.to;
+  tq.limit = 10'000'000;
+  auto fixes = co_await tracks(tq);
+  if (!fixes) co_return fixes.error();
+  if (fixes->empty())
+    co_return failure(errc::invalid_value, "no fixes of target \"" + query.target + "\" in range");
+  // The control point the distances refer to: the first one of the station that measured it.
+  const auto cat = nodes_.items();
+  geo::grid_point cp{};
+  for (const auto& s : nodes_.config().stations)
+    if (s.id == fixes->front().station)
+      if (const auto* c = cat->control_point(s.control_points.front()))
+        cp = {c->northing, c->easting, c->height};
+  std::vector<geo::grid_point> positions;
+  positions.reserve(fixes->size());
+  for (const auto& f : *fixes) positions.push_back(f.position);
+  co_return service::to_json(service::analyse_track(query.target, positions, *query.truth, cp));
+}
+
+asio::awaitable<result<std::vector<service::fix>>> service_backend::fixes_since(
+    std::string_view station, std::int64_t since_seq, std::size_t limit) {
+  if (!nodes_.find(station))
+    co_return failure(errc::unknown_station, "unknown station \"" + std::string(station) + "\"");
+  if (!store_.fixes_since) co_return std::vector<service::fix>{};
+  co_return co_await blocking<std::vector<service::fix>>(
+      [this, s = std::string(station), since_seq, limit] {
+        return store_.fixes_since(s, since_seq, limit);
+      });
+}
+
+std::string service_backend::crs() {
+  return crs_;
+}
+
+std::string service_backend::extra_metrics() {
+  return store_.metrics ? store_.metrics() : "";
+}
+
+}  // namespace gyrorts::api

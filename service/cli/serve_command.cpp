@@ -1,0 +1,279 @@
+// serve_command.cpp: `gyrorts serve`: config, migrations, store, stations, API, graceful shutdown.
+#include "api/server.hpp"
+#include "api/service_backend.hpp"
+#include "drivers/geocom/geocom_instrument.hpp"
+#include "geo/crs.hpp"
+#include "service/cli/command.hpp"
+#include "service/config/config.hpp"
+#include "service/hub/fix_hub.hpp"
+#include "service/station/node_manager.hpp"
+#include "service/store/fix_writer.hpp"
+#include "service/store/migrations.hpp"
+#include "service/store/queries.hpp"
+
+#include <boost/asio/co_spawn.hpp>
+#include <boost/asio/detached.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <boost/asio/use_awaitable.hpp>
+
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <thread>
+
+namespace gyrorts::cli {
+
+namespace asio = boost::asio;
+
+namespace {
+
+struct serve_options {
+  std::string config_path;
+  std::optional<std::string> listen;
+  std::optional<std::string> db;
+  std::vector<std::string> instruments;  // STATION=HOST:PORT
+  std::optional<std::filesystem::path> migrations;
+  int threads = 2;
+};
+
+[[noreturn]] void usage_error(const std::string& message) {
+  throw service::config_error("command line", message);
+}
+
+serve_options parse_args(std::span<char* const> args) {
+  serve_options o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string a = args[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) usage_error(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--config") {
+      o.config_path = value();
+    } else if (a == "--listen") {
+      o.listen = value();
+    } else if (a == "--db") {
+      o.db = value();
+    } else if (a == "--instrument") {
+      o.instruments.push_back(value());
+    } else if (a == "--migrations") {
+      o.migrations = value();
+    } else if (a == "--threads") {
+      o.threads = std::atoi(value().c_str());
+      if (o.threads < 1 || o.threads > 64) usage_error("--threads must be 1..64");
+    } else {
+      usage_error("unknown argument " + a);
+    }
+  }
+  if (o.config_path.empty()) usage_error("--config FILE is required");
+  return o;
+}
+
+std::pair<std::string, std::uint16_t> split_host_port(const std::string& text,
+                                                      const std::string& key) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0) throw service::config_error(key, "must be HOST:PORT");
+  const std::string port_text = text.substr(colon + 1);
+  char* end = nullptr;
+  const long port = std::strtol(port_text.c_str(), &end, 10);
+  if (port_text.empty() || *end != '\0' || port < 0 || port > 65535)
+    throw service::config_error(key, "port must be 0..65535");
+  return {text.substr(0, colon), static_cast<std::uint16_t>(port)};
+}
+
+void apply_overrides(service::service_config& c, const serve_options& o) {
+  if (o.listen) c.api.listen = *o.listen;
+  if (const char* env = std::getenv("GYRORTS_DB_URL"); env && *env) c.database.url = env;
+  if (o.db) c.database.url = *o.db;
+  for (const auto& spec : o.instruments) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos) throw service::config_error("--instrument", "must be STATION=HOST:PORT");
+    const std::string id = spec.substr(0, eq);
+    bool found = false;
+    for (auto& s : c.stations) {
+      if (s.id != id) continue;
+      const auto [host, port] = split_host_port(spec.substr(eq + 1), "--instrument");
+      s.instrument.transport = "tcp";
+      s.instrument.host = host;
+      s.instrument.port = port;
+      found = true;
+    }
+    if (!found) throw service::config_error("--instrument", "unknown station \"" + id + "\"");
+  }
+  split_host_port(c.api.listen, "/api/listen");
+}
+
+api::server_config server_config_of(const service::service_config& c) {
+  api::server_config s;
+  const auto [host, port] = split_host_port(c.api.listen, "/api/listen");
+  s.address = host;
+  s.port = port;
+  s.max_connections = c.api.max_connections;
+  s.max_body_bytes = c.api.max_body_bytes;
+  s.allow_anonymous_reads = c.api.allow_anonymous_reads;
+  for (const auto& t : c.api.tokens)
+    s.tokens.push_back({t.token, t.role == "operator" ? api::role::operator_ : api::role::viewer,
+                        t.name});
+  if (!c.api.dashboard_dir.empty()) {
+    s.dashboard_dir = c.api.dashboard_dir;
+  } else if (const char* env = std::getenv("GYRORTS_DASHBOARD_DIR"); env && *env) {
+    s.dashboard_dir = env;
+  } else {
+    s.dashboard_dir = GYRORTS_DEFAULT_DASHBOARD_DIR;
+  }
+  return s;
+}
+
+geocom::instrument_options instrument_options_of(const service::station_config& s) {
+  geocom::instrument_options o;
+  o.transport = s.instrument.transport == "serial" ? geocom::transport_kind::serial
+                                                   : geocom::transport_kind::tcp;
+  o.host = s.instrument.host;
+  o.port = s.instrument.port;
+  o.device = s.instrument.device;
+  o.baud = s.instrument.baud;
+  o.parity = s.instrument.parity;
+  o.latency = s.instrument.latency;
+  o.request_timeout = s.instrument.request_timeout;
+  o.search_timeout = s.instrument.search_timeout;
+  o.north_seek_timeout = s.instrument.north_seek_timeout;
+  return o;
+}
+
+}  // namespace
+
+int serve_command(std::span<char* const> args) {
+  service::service_config config;
+  serve_options options;
+  try {
+    options = parse_args(args);
+    config = service::load_config(options.config_path);
+    apply_overrides(config, options);
+    // Fail early on an unknown CRS rather than in the first station.
+    if (!config.site.crs.empty()) geo::crs::from_definition(config.site.crs);
+  } catch (const service::config_error& e) {
+    std::cerr << "gyrorts serve: config error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "gyrorts serve: config error: /site/crs: " << e.what() << "\n";
+    return 2;
+  }
+
+  const auto grid = config.site.crs.empty()
+                        ? geo::crs::cgcs2000_zone(config.site.lat_deg, config.site.lon_deg)
+                        : geo::crs::from_definition(config.site.crs);
+  if (!config.database.url.empty()) {
+    try {
+      const auto dir = service::store::locate_migrations_dir(options.migrations);
+      service::store::apply_migrations(config.database.url, dir);
+    } catch (const service::store::migration_error& e) {
+      std::cerr << "gyrorts serve: migrations: " << e.what() << "\n";
+      return 1;
+    } catch (const std::exception& e) {
+      // The database may be away at start: fixes go to the journal until it is back.
+      std::cerr << "gyrorts serve: database not reachable at start (" << e.what()
+                << "); journalling until it is\n";
+    }
+  }
+
+  service::store::writer_options wo;
+  wo.db_url = config.database.url;
+  wo.journal_dir = config.database.journal_dir;
+  wo.srid = grid.epsg();
+  wo.batch_rows = config.database.batch_rows;
+  wo.batch_interval = config.database.batch_interval;
+  wo.queue_capacity = config.database.queue_capacity;
+  service::store::fix_writer writer(wo);
+  std::unique_ptr<service::store::query_client> queries;
+  if (!config.database.url.empty())
+    queries = std::make_unique<service::store::query_client>(config.database.url);
+
+  service::fix_hub hub;
+  asio::io_context io(options.threads);
+  asio::thread_pool blocking(2);
+
+  service::result_sinks sinks;
+  sinks.on_fix = [&](const service::fix& f) {
+    hub.publish(f);
+    writer.submit(f);
+  };
+  sinks.on_event = [&](const service::station_event& e) {
+    hub.publish(e);
+    writer.submit(e);
+  };
+  sinks.on_setup = [&](const service::setup_record& s) { writer.submit(s); };
+  sinks.last_seq = [&](std::string_view station) { return writer.max_seq(std::string(station)); };
+  service::node_manager nodes(
+      io.get_executor(), config,
+      [&](const service::station_config& s) -> std::unique_ptr<drivers::instrument> {
+        return std::make_unique<geocom::geocom_instrument>(io.get_executor(),
+                                                           instrument_options_of(s));
+      },
+      sinks);
+
+  api::store_queries sq;
+  sq.database_up = [&] { return writer.stats().db_up; };
+  sq.queue_depth = [&] {
+    const auto st = writer.stats();
+    return st.queue_depth + st.journal_records;
+  };
+  sq.metrics = [&] { return service::store::metrics_text(writer.stats()); };
+  if (queries) {
+    sq.tracks = [&](const api::track_query& q) {
+      service::store::track_query sq2{q.target, q.station, q.from, q.to, q.limit};
+      return queries->track(sq2);
+    };
+    sq.fixes_since = [&](std::string_view station, std::int64_t since, std::size_t limit) {
+      return queries->fixes_since(std::string(station), since, limit);
+    };
+    sq.events = [&](std::string_view station, std::size_t limit) {
+      return queries->events(std::string(station), limit);
+    };
+    sq.setups = [&](const std::optional<std::string>& station) {
+      return queries->setups(station);
+    };
+  }
+  api::service_backend backend(blocking.get_executor(), nodes, hub, sq);
+  api::server server(io, server_config_of(config), backend);
+  try {
+    server.start();
+  } catch (const std::exception& e) {
+    std::cerr << "gyrorts serve: cannot listen on " << config.api.listen << ": " << e.what()
+              << "\n";
+    return 1;
+  }
+  nodes.start();
+  std::cout << "gyrorts serve: listening on http://" << server.local_endpoint() << " with "
+            << config.stations.size() << " station(s)" << std::endl;
+
+  asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code& ec, int) {
+    if (ec) return;
+    std::cout << "gyrorts serve: shutting down" << std::endl;
+    asio::co_spawn(
+        io,
+        [&]() -> asio::awaitable<void> {
+          co_await server.shutdown();
+          co_await nodes.shutdown();
+          hub.close();
+          io.stop();
+        },
+        asio::detached);
+  });
+
+  std::vector<std::thread> threads;
+  for (int i = 1; i < options.threads; ++i) threads.emplace_back([&] { io.run(); });
+  io.run();
+  for (auto& t : threads) t.join();
+  blocking.join();
+  writer.stop();
+  const auto st = writer.stats();
+  std::cout << "gyrorts serve: stopped; " << st.rows_committed + st.rows_replayed
+            << " fixes committed, " << st.journal_records << " in the journal" << std::endl;
+  return 0;
+}
+
+}  // namespace gyrorts::cli
