@@ -85,11 +85,11 @@ result<header> parse_header(std::string_view line, std::string_view prefix) {
 }
 
 std::string encode_message(std::string_view prefix, std::uint32_t first,
-                           const std::optional<std::uint16_t>& trid, bool with_crc,
+                           const std::optional<std::uint16_t>& trid, bool with_trid, bool with_crc,
                            std::string_view body) {
   std::string head(prefix);
   head += std::to_string(first);
-  if (trid || with_crc) {
+  if (trid || with_trid || with_crc) {
     head += ',';
     head += std::to_string(trid.value_or(0));
   }
@@ -138,12 +138,13 @@ std::uint16_t crc16_arc(std::string_view bytes) noexcept {
 }
 
 std::string encode_request(const request& message, bool with_crc) {
-  return encode_message(request_prefix, message.rpc, message.trid, with_crc, join(message.params));
+  return encode_message(request_prefix, message.rpc, message.trid, false, with_crc,
+                        join(message.params));
 }
 
 std::string encode_reply(const reply& message, bool with_crc) {
   return encode_message(reply_prefix, static_cast<std::uint32_t>(message.rc_com), message.trid,
-                        with_crc, join(message.params, std::to_string(message.rc)));
+                        true, with_crc, join(message.params, std::to_string(message.rc)));
 }
 
 result<request> parse_request(std::string_view line) {

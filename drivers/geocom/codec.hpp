@@ -23,6 +23,7 @@ using result = drivers::result<T>;
 //   reply    %R1P,<rc_com>[,<trid>[,<crc>]]:<rc>[,<p0>,<p1>,...]  then CR LF
 // <crc> is CRC-16/ARC (decimal) of the message with ",<crc>" removed and without the terminator.
 // It needs a transaction id in front of it, so encoding with a CRC writes trid 0 when none is set.
+// Replies always carry the trid field, as instruments send it (0 when the request had none).
 // Parameters are raw encoded tokens (use the encode_* / decode_* functions below).
 struct request {
   std::uint32_t rpc = 0;
