@@ -9,4 +9,6 @@ target_sources(gyrorts_drivers PRIVATE
   rpc_aut.cpp
   rpc_bap_mot.cpp
   rpc_vendor.cpp
+  time_mapper.cpp
+  client.cpp
 )

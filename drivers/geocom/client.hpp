@@ -1,0 +1,97 @@
+// client.hpp: the GeoCOM client: one request in flight over TCP or serial, timeouts, reconnects.
+#pragma once
+
+#include "drivers/geocom/codec.hpp"
+#include "drivers/geocom/config.hpp"
+
+#include <boost/asio/any_io_executor.hpp>
+#include <boost/asio/awaitable.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/serial_port.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <list>
+#include <memory>
+#include <optional>
+
+namespace gyrorts::geocom {
+
+// A reply and when its last byte arrived.
+struct timed_reply {
+  reply message;
+  drivers::clock::time_point received_at;
+};
+
+// Threading: every member runs on get_executor() (a strand made from the given executor); co_spawn
+// the coroutines that use the client there. Calls from several coroutines are queued: one request
+// is in flight at a time. Failures come back as error codes (client_errc or the rc category).
+class geocom_client {
+ public:
+  using executor_type = boost::asio::strand<boost::asio::any_io_executor>;
+
+  geocom_client(boost::asio::any_io_executor executor, config settings);
+  geocom_client(const geocom_client&) = delete;
+  geocom_client& operator=(const geocom_client&) = delete;
+  ~geocom_client();
+
+  executor_type get_executor() const { return strand_; }
+  const config& settings() const noexcept { return config_; }
+
+  // One attempt to open the link within connect_timeout (client_errc::connect_failed).
+  boost::asio::awaitable<result<void>> connect();
+  // Up to reconnect_attempts attempts, the delay doubling from reconnect_initial to reconnect_max.
+  boost::asio::awaitable<result<void>> reconnect();
+  void close() noexcept;
+  bool is_open() const noexcept;
+
+  // Sends `message` with the next transaction id and waits up to `timeout` for the reply with
+  // that id. Replies with another id (stale, after an earlier timeout) are discarded. A link that
+  // is down is reopened first (reconnect()); a link that drops before the reply is complete gives
+  // client_errc::link_down; no reply in time gives client_errc::timeout. The reply is returned
+  // as it came (its rc is not interpreted: see typed_reply.hpp).
+  boost::asio::awaitable<result<timed_reply>> call(request message,
+                                                   std::chrono::milliseconds timeout);
+
+  std::uint64_t stale_discarded() const noexcept { return stale_discarded_; }
+  std::uint64_t lines_rejected() const noexcept { return lines_rejected_; }
+  std::uint16_t last_trid() const noexcept { return trid_; }
+
+ private:
+  boost::asio::awaitable<void> acquire();
+  void release() noexcept;
+  boost::asio::awaitable<result<void>> do_connect();
+  boost::asio::awaitable<result<void>> do_reconnect();
+  result<void> open_serial();
+  // Reads once into the framer; the read's bytes are kept even when the deadline won the race.
+  boost::asio::awaitable<void> read_into_framer();
+  boost::asio::awaitable<result<void>> fill(std::chrono::steady_clock::time_point deadline);
+  boost::asio::awaitable<result<void>> write_all(std::string bytes,
+                                                 std::chrono::steady_clock::time_point deadline);
+  // The first framed reply with `trid`; lines of other transactions and bad lines are dropped.
+  std::optional<reply> take_reply(std::uint16_t trid);
+  void drop_buffered_lines();
+
+  executor_type strand_;
+  config config_;
+  std::unique_ptr<boost::asio::ip::tcp::socket> tcp_;
+  std::unique_ptr<boost::asio::serial_port> serial_;
+  line_framer framer_;
+  std::array<char, 4096> buffer_{};
+  std::size_t bytes_read_ = 0;
+  boost::system::error_code read_error_;
+  drivers::clock::time_point last_receipt_{};
+
+  bool busy_ = false;
+  std::list<std::shared_ptr<boost::asio::steady_timer>> waiters_;
+
+  std::uint16_t trid_ = max_trid;  // the first call uses 0
+  std::uint32_t stale_outstanding_ = 0;  // timed-out calls whose reply may still arrive
+  std::uint64_t stale_discarded_ = 0;
+  std::uint64_t lines_rejected_ = 0;
+};
+
+}  // namespace gyrorts::geocom

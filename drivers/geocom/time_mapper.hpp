@@ -1,0 +1,44 @@
+// time_mapper.hpp: maps instrument milliseconds to UTC from the replies' receipt times (pure).
+#pragma once
+
+#include "drivers/instrument.hpp"
+
+#include <chrono>
+#include <cstddef>
+#include <deque>
+#include <optional>
+
+namespace gyrorts::geocom {
+
+// The instrument stamps measurements with its own millisecond clock (TMC_GetFullMeas: the
+// distance time). For every such reply, receipt − instrument time = clock offset + delay, and
+// the delay is never below the link's smallest latency. The minimum over the last `window`
+// replies therefore tracks offset + smallest delay (and follows slow clock drift); subtracting the
+// configured `latency` (that smallest delay, when known) gives
+//   measured_at = instrument time + min(receipt − instrument time) − latency.
+// A reply without an instrument time gets receipt − latency. When the instrument clock jumps
+// back by more than `reset_after` (a reboot), the window starts afresh.
+class time_mapper {
+ public:
+  using clock = drivers::clock;
+
+  explicit time_mapper(std::chrono::milliseconds latency, std::size_t window = 32,
+                       std::chrono::milliseconds reset_after = std::chrono::seconds(2));
+
+  clock::time_point map(std::chrono::milliseconds instrument_time, clock::time_point received);
+  clock::time_point without_instrument_time(clock::time_point received) const;
+
+  // min(receipt − instrument time) over the window, if any reply was seen.
+  std::optional<clock::duration> offset() const;
+  std::size_t samples() const noexcept { return samples_.size(); }
+  void reset() noexcept;
+
+ private:
+  std::chrono::milliseconds latency_;
+  std::size_t window_;
+  std::chrono::milliseconds reset_after_;
+  std::optional<std::chrono::milliseconds> last_instrument_;
+  std::deque<clock::duration> samples_;
+};
+
+}  // namespace gyrorts::geocom
