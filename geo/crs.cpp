@@ -132,7 +132,9 @@ double central_meridian_of(PJ_CONTEXT* ctx, PJ* projected) {
     }
     // EPSG 8802: longitude of natural origin; 8822: longitude of false origin.
     const std::string_view c = code != nullptr ? code : "";
-    if (c == "8802" || c == "8822") return rad_to_deg(value * unit_conv);
+    if (c != "8802" && c != "8822") continue;
+    // Return degrees exactly as written when the parameter is in degrees.
+    return std::abs(unit_conv - deg_to_rad(1.0)) < 1e-15 ? value : rad_to_deg(value * unit_conv);
   }
   return std::nan("");
 }

@@ -99,7 +99,56 @@ Eigen::Vector4d approximate(std::span<const control_sight> sights, const std::ve
   return {station.x(), station.y(), height, omega};
 }
 
+struct group_test {
+  double value = 0.0;
+  int dof = 0;
+};
+
+// u^T M^+ u with M symmetric positive semi-definite (its null space is not testable).
+group_test test_group(const Eigen::Vector3d& u, const Eigen::Matrix3d& m) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  const double largest = eig.eigenvalues().maxCoeff();
+  group_test out;
+  if (!(largest > 0.0)) return out;
+  for (int j = 0; j < 3; ++j) {
+    const double lambda = eig.eigenvalues()(j);
+    if (lambda <= 1e-9 * largest) continue;
+    const double c = eig.eigenvectors().col(j).dot(u);
+    out.value += c * c / lambda;
+    ++out.dof;
+  }
+  return out;
+}
+
+double chi_square_cdf(double x, int dof) {
+  if (x <= 0.0) return 0.0;
+  switch (dof) {
+    case 1:
+      return std::erf(std::sqrt(x / 2.0));
+    case 2:
+      return 1.0 - std::exp(-x / 2.0);
+    case 3:
+      return std::erf(std::sqrt(x / 2.0)) - std::sqrt(2.0 * x / pi) * std::exp(-x / 2.0);
+    default:
+      throw std::invalid_argument("chi-square quantile: 1, 2 or 3 degrees of freedom");
+  }
+}
+
 }  // namespace
+
+double chi_square_quantile(double probability, int dof) {
+  if (!(probability > 0.0 && probability < 1.0)) {
+    throw std::invalid_argument("chi-square quantile: probability must be in (0, 1)");
+  }
+  double lo = 0.0;
+  double hi = 1.0;
+  while (chi_square_cdf(hi, dof) < probability) hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (chi_square_cdf(mid, dof) < probability ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 double sight_residual::max_abs_w() const {
   return std::max({std::abs(w_hz), std::abs(w_distance), std::abs(w_height)});
@@ -179,33 +228,41 @@ free_station_result solve_free_station(std::span<const control_sight> sights,
   const double vtpv = w.dot(p * w);
   result.sigma0 = result.degrees_of_freedom > 0 ? std::sqrt(vtpv / result.degrees_of_freedom) : 1.0;
 
-  // Baarda's w for correlated observations: w_j = (P e)_j / sqrt((P Q_ee P)_jj).
+  // Baarda's w for correlated observations, w_j = (P e)_j / sqrt((P Q_ee P)_jj), and the group
+  // test of each sight over its three observations.
   const Eigen::MatrixXd q_ee = q - a * n_inv * a.transpose();
   const Eigen::VectorXd pe = p * w;
-  const Eigen::VectorXd var_pe = (p * q_ee * p).diagonal();
+  const Eigen::MatrixXd pqp = p * q_ee * p;
   const auto w_test = [&](Eigen::Index j) {
-    return var_pe(j) > 1e-30 ? pe(j) / std::sqrt(var_pe(j)) : 0.0;
+    return pqp(j, j) > 1e-30 ? pe(j) / std::sqrt(pqp(j, j)) : 0.0;
   };
-  double worst = 0.0;
-  std::optional<std::string> worst_id;
+  double worst = 1.0;  // margin T / critical of the worst failing test
   for (std::size_t i = 0; i < k; ++i) {
     const auto r0 = static_cast<Eigen::Index>(3 * i);
     sight_residual s{sights[i].id, w(r0),          w(r0 + 1),     w(r0 + 2),
                      w_test(r0),   w_test(r0 + 1), w_test(r0 + 2)};
-    if (result.degrees_of_freedom > 0 && s.max_abs_w() > worst) {
-      worst = s.max_abs_w();
-      worst_id = s.id;
+    const group_test g = test_group(pe.segment<3>(r0), pqp.block<3, 3>(r0, r0));
+    s.test = g.value;
+    s.test_dof = g.dof;
+    if (g.dof > 0) {
+      const double margin = g.value / chi_square_quantile(options.test_probability, g.dof);
+      s.failed = margin > 1.0;
+      if (margin > worst) {
+        worst = margin;
+        result.suspect = s.id;
+      }
     }
     result.residuals.push_back(std::move(s));
   }
   if (gyro) {
     result.gyro_residual = w(rows - 1);
-    if (result.degrees_of_freedom > 0 && std::abs(w_test(rows - 1)) > worst) {
-      worst = std::abs(w_test(rows - 1));
-      worst_id = "gyro";
+    result.gyro_w = w_test(rows - 1);
+    if (pqp(rows - 1, rows - 1) > 1e-30) {
+      const double margin =
+          result.gyro_w * result.gyro_w / chi_square_quantile(options.test_probability, 1);
+      if (margin > worst) result.suspect = "gyro";
     }
   }
-  if (worst > options.blunder_critical) result.suspect = worst_id;
   return result;
 }
 

@@ -84,8 +84,8 @@ polar_fix compute_fix(const station_setup& setup, const polar_observation& obs,
   Eigen::Matrix<double, 3, 4> j_setup;
   j_setup.leftCols<3>().setIdentity();
   j_setup.col(3) = r.d_omega;
-  out.covariance = j_setup * setup.covariance * j_setup.transpose() +
-                   r.d_obs * observation_covariance(obs, sigma) * r.d_obs.transpose();
+  out.observation_covariance = r.d_obs * observation_covariance(obs, sigma) * r.d_obs.transpose();
+  out.covariance = j_setup * setup.covariance * j_setup.transpose() + out.observation_covariance;
   return out;
 }
 

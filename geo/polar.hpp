@@ -21,7 +21,11 @@ struct station_setup {
 // A target position and its 3x3 covariance over (northing, easting, height), m^2.
 struct polar_fix {
   grid_point position;
+  // Full covariance: set-up (control point, backsight, omega) plus this sight.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  // This sight's part alone: the noise between fixes of one set-up (the set-up's error is common
+  // to all of them), the measurement covariance for a Kalman filter run within one set-up.
+  Eigen::Matrix3d observation_covariance = Eigen::Matrix3d::Zero();
 };
 
 // Station P from a sight to control point A with a known omega (from the gyro, sigma.gyro):
