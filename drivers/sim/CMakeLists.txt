@@ -1,0 +1,17 @@
+# drivers/sim: gyrorts-sim, the fake gyro RTS: a sans-I/O engine library and the executable.
+add_library(gyrorts_sim STATIC
+  scene_error.cpp
+  scene.cpp
+  shuttle.cpp
+  sim_clock.cpp
+  truth.cpp
+  physics.cpp
+  engine.cpp
+  engine_measure.cpp
+  engine_aut.cpp
+  engine_vendor.cpp
+)
+target_include_directories(gyrorts_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gyrorts_sim
+  PUBLIC gyrorts_drivers gyrorts_geo nlohmann_json::nlohmann_json
+  PRIVATE gyrorts_warnings)
