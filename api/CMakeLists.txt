@@ -1,4 +1,24 @@
 # api: Beast HTTP + WebSocket server, routes, JSON mapping, auth, OpenAPI, dashboard files.
-add_library(gyrorts_api INTERFACE)
-target_include_directories(gyrorts_api INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(gyrorts_api INTERFACE gyrorts_service)
+
+# The OpenAPI document is compiled in from api/openapi.json.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json GYRORTS_OPENAPI_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json)
+configure_file(openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
+
+add_library(gyrorts_api STATIC
+  auth.cpp
+  data_handlers.cpp
+  error_mapping.cpp
+  http_connection.cpp
+  metrics.cpp
+  request_target.cpp
+  routes.cpp
+  server.cpp
+  static_files.cpp
+  station_handlers.cpp
+  stream_connection.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
+)
+target_include_directories(gyrorts_api PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gyrorts_api PUBLIC gyrorts_service PRIVATE gyrorts_warnings)

@@ -106,9 +106,14 @@ struct failure {
   std::string message;
 
   failure() = default;
-  failure(boost::system::error_code c) : code(c), message(c.message()) {}  // NOLINT implicit
+  // The one-argument constructors take exactly an error_code or an errc (templates, so that types
+  // that merely convert to them, such as nlohmann::json, do not make result<json> ambiguous).
+  template <class C,
+            std::enable_if_t<std::is_same_v<std::decay_t<C>, boost::system::error_code>, int> = 0>
+  failure(const C& c) : code(c), message(c.message()) {}  // NOLINT implicit
+  template <class C, std::enable_if_t<std::is_same_v<std::decay_t<C>, errc>, int> = 0>
+  failure(C c) : code(make_error_code(c)), message(code.message()) {}  // NOLINT implicit
   failure(boost::system::error_code c, std::string m) : code(c), message(std::move(m)) {}
-  failure(errc c) : failure(make_error_code(c)) {}  // NOLINT implicit
   failure(errc c, std::string m) : code(make_error_code(c)), message(std::move(m)) {}
 };
 

@@ -1,0 +1,168 @@
+// data_handlers.cpp: control points, targets, set-ups, tracks (JSON and GeoJSON) and analysis.
+#include "api/handlers.hpp"
+#include "service/hub/fix_json.hpp"
+
+namespace gyrorts::api::handlers {
+
+using service::errc;
+using service::failure;
+
+namespace {
+
+// A PUT body: the array itself, or {"<key>": array}.
+service::result<nlohmann::json> list_body(std::string_view body, const char* key) {
+  auto parsed = parse_body(body);
+  if (!parsed) return parsed.error();
+  if (parsed->is_object()) {
+    const auto it = parsed->find(key);
+    if (it == parsed->end() || parsed->size() != 1) {
+      return failure{errc::malformed,
+                     std::string("the body must be an array or {\"") + key + "\": [...]}"};
+    }
+    parsed = *it;
+  }
+  if (!parsed->is_array()) {
+    return failure{errc::malformed, std::string("'") + key + "' must be an array"};
+  }
+  return std::move(*parsed);
+}
+
+// A required, non-empty string query parameter.
+service::result<std::string> required(const query_params& query, std::string_view key) {
+  const auto value = query.get(key);
+  if (!value || value->empty()) {
+    return failure{errc::malformed, "query parameter '" + std::string(key) + "' is required"};
+  }
+  return std::string(*value);
+}
+
+using time_range = std::pair<std::optional<time_point>, std::optional<time_point>>;
+
+service::result<time_range> range_of(const query_params& query) {
+  const auto from = query.get_time("from");
+  if (!from) return from.error();
+  const auto to = query.get_time("to");
+  if (!to) return to.error();
+  if (*from && *to && **from > **to) {
+    return failure{errc::invalid_value, "'from' is after 'to'"};
+  }
+  return time_range{*from, *to};
+}
+
+nlohmann::json geojson_of(const std::vector<service::fix>& fixes, const std::string& crs) {
+  nlohmann::json features = nlohmann::json::array();
+  for (const auto& f : fixes) {
+    nlohmann::json properties = service::fix_to_json(f);
+    properties.erase("type");
+    // GeoJSON's x is the easting and y the northing (as in PostGIS).
+    features.push_back({
+        {"type", "Feature"},
+        {"geometry",
+         {{"type", "Point"},
+          {"coordinates", {f.position.easting, f.position.northing, f.position.height}}}},
+        {"properties", std::move(properties)},
+    });
+  }
+  return {
+      {"type", "FeatureCollection"},
+      {"crs", {{"type", "name"}, {"properties", {{"name", crs}}}}},
+      {"features", std::move(features)},
+  };
+}
+
+}  // namespace
+
+reply get_control_points(request_context& ctx) {
+  co_return json_response({{"control_points", ctx.service.control_points()}});
+}
+
+reply put_control_points(request_context& ctx) {
+  auto list = list_body(ctx.body, "control_points");
+  if (!list) co_return list.error();
+  auto stored = co_await ctx.service.put_control_points(*list);
+  if (!stored) co_return stored.error();
+  co_return json_response({{"control_points", std::move(*stored)}});
+}
+
+reply get_targets(request_context& ctx) {
+  co_return json_response({{"targets", ctx.service.targets()}});
+}
+
+reply put_targets(request_context& ctx) {
+  auto list = list_body(ctx.body, "targets");
+  if (!list) co_return list.error();
+  auto stored = co_await ctx.service.put_targets(*list);
+  if (!stored) co_return stored.error();
+  co_return json_response({{"targets", std::move(*stored)}});
+}
+
+reply setups(request_context& ctx) {
+  std::optional<std::string> station;
+  if (const auto s = ctx.target.query.get("station"); s && !s->empty()) station = std::string(*s);
+  auto list = co_await ctx.service.setups(station);
+  if (!list) co_return list.error();
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& s : *list) out.push_back(service::setup_to_json(s));
+  co_return json_response({{"setups", std::move(out)}});
+}
+
+reply tracks(request_context& ctx) {
+  const auto& query = ctx.target.query;
+  track_query q;
+  auto target = required(query, "target");
+  if (!target) co_return target.error();
+  q.target = std::move(*target);
+  if (const auto s = query.get("station"); s && !s->empty()) q.station = std::string(*s);
+  const auto range = range_of(query);
+  if (!range) co_return range.error();
+  q.from = range->first;
+  q.to = range->second;
+  const auto limit =
+      query.get_int("limit", 1, static_cast<std::int64_t>(ctx.config.max_track_limit));
+  if (!limit) co_return limit.error();
+  q.limit = static_cast<std::size_t>(limit->value_or(1000));
+  const std::string_view format = query.get("format").value_or("json");
+  if (format != "json" && format != "geojson") {
+    co_return failure{errc::invalid_value, "'format' must be json or geojson"};
+  }
+  auto fixes = co_await ctx.service.tracks(q);
+  if (!fixes) co_return fixes.error();
+  if (format == "geojson") {
+    api_response r = json_response(geojson_of(*fixes, ctx.service.crs()));
+    r.content_type = "application/geo+json";
+    co_return r;
+  }
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& f : *fixes) list.push_back(service::fix_to_json(f));
+  co_return json_response({{"target", q.target}, {"fixes", std::move(list)}});
+}
+
+reply analysis(request_context& ctx) {
+  const auto& query = ctx.target.query;
+  analysis_query q;
+  auto target = required(query, "target");
+  if (!target) co_return target.error();
+  q.target = std::move(*target);
+  const auto n = query.get_double("truth_northing");
+  if (!n) co_return n.error();
+  const auto e = query.get_double("truth_easting");
+  if (!e) co_return e.error();
+  const auto h = query.get_double("truth_height");
+  if (!h) co_return h.error();
+  const int given = (*n ? 1 : 0) + (*e ? 1 : 0) + (*h ? 1 : 0);
+  if (given == 3) {
+    q.truth = geo::grid_point{**n, **e, **h};
+  } else if (given != 0) {
+    co_return failure{errc::invalid_value,
+                      "give all of truth_northing, truth_easting, truth_height, or none"};
+  }
+  const auto range = range_of(query);
+  if (!range) co_return range.error();
+  q.from = range->first;
+  q.to = range->second;
+  auto result = co_await ctx.service.analysis(q);
+  if (!result) co_return result.error();
+  co_return json_response(*result);
+}
+
+}  // namespace gyrorts::api::handlers
