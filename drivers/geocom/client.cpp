@@ -47,11 +47,14 @@ geocom_client::geocom_client(asio::any_io_executor executor, config settings)
       config_(std::move(settings)),
       framer_(config_.max_line) {}
 
-geocom_client::~geocom_client() { close(); }
+geocom_client::~geocom_client() {
+  close();
+}
 
 asio::awaitable<void> geocom_client::acquire() {
   while (busy_) {
-    auto waiter = std::make_shared<asio::steady_timer>(strand_, asio::steady_timer::time_point::max());
+    auto waiter =
+        std::make_shared<asio::steady_timer>(strand_, asio::steady_timer::time_point::max());
     waiters_.push_back(waiter);
     co_await waiter->async_wait(use_tuple);  // woken by release() cancelling the wait
   }
@@ -81,13 +84,17 @@ void geocom_client::close() noexcept {
 
 asio::awaitable<result<void>> geocom_client::connect() {
   co_await acquire();
-  release_guard guard{[this] { release(); }};
+  release_guard guard{[this] {
+    release();
+  }};
   co_return co_await do_connect();
 }
 
 asio::awaitable<result<void>> geocom_client::reconnect() {
   co_await acquire();
-  release_guard guard{[this] { release(); }};
+  release_guard guard{[this] {
+    release();
+  }};
   co_return co_await do_reconnect();
 }
 
@@ -236,7 +243,9 @@ void geocom_client::drop_buffered_lines() {
 asio::awaitable<result<timed_reply>> geocom_client::call(request message,
                                                          std::chrono::milliseconds timeout) {
   co_await acquire();
-  release_guard guard{[this] { release(); }};
+  release_guard guard{[this] {
+    release();
+  }};
   if (!is_open()) {
     if (config_.reconnect_attempts <= 0) co_return make_error_code(client_errc::not_connected);
     auto opened = co_await do_reconnect();

@@ -11,6 +11,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -59,6 +60,10 @@ class geocom_client {
   std::uint64_t stale_discarded() const noexcept { return stale_discarded_; }
   std::uint64_t lines_rejected() const noexcept { return lines_rejected_; }
   std::uint16_t last_trid() const noexcept { return trid_; }
+  // The transaction id the next call uses (0..32767), e.g. to continue another session's count.
+  void set_next_trid(std::uint16_t trid) noexcept {
+    trid_ = trid == 0 ? max_trid : static_cast<std::uint16_t>(std::min(trid, max_trid) - 1);
+  }
 
  private:
   boost::asio::awaitable<void> acquire();
@@ -88,7 +93,7 @@ class geocom_client {
   bool busy_ = false;
   std::list<std::shared_ptr<boost::asio::steady_timer>> waiters_;
 
-  std::uint16_t trid_ = max_trid;  // the first call uses 0
+  std::uint16_t trid_ = max_trid;        // the first call uses 0
   std::uint32_t stale_outstanding_ = 0;  // timed-out calls whose reply may still arrive
   std::uint64_t stale_discarded_ = 0;
   std::uint64_t lines_rejected_ = 0;

@@ -13,16 +13,16 @@ enum class parity : std::uint8_t { none, odd, even };
 
 // Per-request timeouts. Long ones for the motorised and the vendor operations.
 struct timeouts {
-  std::chrono::milliseconds normal{3000};         // settings, queries, TMC_DoMeasure
-  std::chrono::milliseconds measure{10000};       // TMC_GetFullMeas (plus its wait time)
-  std::chrono::milliseconds positioning{30000};   // AUT_MakePositioning, AUT_ChangeFace
-  std::chrono::milliseconds fine_adjust{30000};   // AUT_FineAdjust
-  std::chrono::milliseconds search{60000};        // AUT_Search
-  std::chrono::milliseconds power_search{120000}; // AUT_PS_SearchWindow, AUT_PS_SearchNext
-  std::chrono::milliseconds lock_in{30000};       // AUT_LockIn
-  std::chrono::milliseconds levelling{180000};    // whole levelling, polled
-  std::chrono::milliseconds north_seek{1200000};  // whole north seek (20 min), polled
-  std::chrono::milliseconds poll_interval{500};   // between LEV_/GYR_ status polls
+  std::chrono::milliseconds normal{3000};          // settings, queries, TMC_DoMeasure
+  std::chrono::milliseconds measure{10000};        // TMC_GetFullMeas (plus its wait time)
+  std::chrono::milliseconds positioning{30000};    // AUT_MakePositioning, AUT_ChangeFace
+  std::chrono::milliseconds fine_adjust{30000};    // AUT_FineAdjust
+  std::chrono::milliseconds search{60000};         // AUT_Search
+  std::chrono::milliseconds power_search{120000};  // AUT_PS_SearchWindow, AUT_PS_SearchNext
+  std::chrono::milliseconds lock_in{30000};        // AUT_LockIn
+  std::chrono::milliseconds levelling{180000};     // whole levelling, polled
+  std::chrono::milliseconds north_seek{1200000};   // whole north seek (20 min), polled
+  std::chrono::milliseconds poll_interval{500};    // between LEV_/GYR_ status polls
 };
 
 struct config {
@@ -43,9 +43,9 @@ struct config {
   std::chrono::milliseconds reconnect_max{8000};
   int reconnect_attempts = 5;  // per call that finds the link down; 0 = never reconnect
 
-  std::int64_t double_precision = 15;           // COM_SetDoublePrecision at connect; <0 = skip
-  std::chrono::milliseconds meas_wait{1000};    // TMC_GetFullMeas WaitTime
-  std::size_t max_line = 64 * 1024;             // framer limit
+  std::int64_t double_precision = 15;         // COM_SetDoublePrecision at connect; <0 = skip
+  std::chrono::milliseconds meas_wait{1000};  // TMC_GetFullMeas WaitTime
+  std::size_t max_line = 64 * 1024;           // framer limit
 };
 
 }  // namespace gyrorts::geocom
