@@ -1,6 +1,7 @@
 # service: station state machine, automatic mode, node manager, fix hub, store, config, CLI, main.
 add_library(gyrorts_service STATIC
   cli/commands.cpp
+  cli/geo_command.cpp
   cli/version_command.cpp
 )
 target_include_directories(gyrorts_service PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,10 +7,12 @@ namespace gyrorts::cli {
 
 // Add one line per subcommand; declare its function here.
 int version_command(std::span<char* const> args);
+int geo_command(std::span<char* const> args);
 
 std::span<const command> commands() {
   static const std::array table{
       command{"version", "print the version", version_command},
+      command{"geo", "meridian convergence and scale, gyro error (geo help)", geo_command},
   };
   return table;
 }
