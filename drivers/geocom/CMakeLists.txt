@@ -11,4 +11,5 @@ target_sources(gyrorts_drivers PRIVATE
   rpc_vendor.cpp
   time_mapper.cpp
   client.cpp
+  geocom_instrument.cpp
 )

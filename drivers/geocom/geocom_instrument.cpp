@@ -1,0 +1,255 @@
+// geocom_instrument.cpp: the instrument operations as sequences of typed GeoCOM RPCs.
+#include "drivers/geocom/geocom_instrument.hpp"
+
+#include "drivers/geocom/rpc_aut.hpp"
+#include "drivers/geocom/rpc_bap_mot.hpp"
+#include "drivers/geocom/rpc_com.hpp"
+#include "drivers/geocom/rpc_tmc.hpp"
+#include "drivers/geocom/rpc_vendor.hpp"
+
+#include <boost/asio/as_tuple.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/use_awaitable.hpp>
+
+#include <cmath>
+
+namespace gyrorts::geocom {
+namespace asio = boost::asio;
+using drivers::result;
+using std::chrono::steady_clock;
+
+geocom_instrument::geocom_instrument(asio::any_io_executor executor, config settings)
+    : client_(std::move(executor), std::move(settings)), times_(client_.settings().latency) {}
+
+template <class Parser>
+auto geocom_instrument::typed(request message, std::chrono::milliseconds timeout, Parser parse)
+    -> asio::awaitable<decltype(parse(std::declval<const reply&>()))> {
+  using out = decltype(parse(std::declval<const reply&>()));
+  auto answered = co_await client_.call(std::move(message), timeout);
+  if (!answered) co_return out(boost::system::in_place_error, answered.error());
+  co_return parse(answered->message);
+}
+
+asio::awaitable<result<void>> geocom_instrument::simple(request message,
+                                                        std::chrono::milliseconds timeout) {
+  auto r = co_await typed(std::move(message), timeout, parse_rc_only);
+  if (!r) co_return r.error();
+  co_return result<void>{};
+}
+
+asio::awaitable<void> geocom_instrument::pause(std::chrono::milliseconds delay) {
+  asio::steady_timer timer(client_.get_executor(), delay);
+  co_await timer.async_wait(asio::as_tuple(asio::use_awaitable));
+}
+
+asio::awaitable<result<void>> geocom_instrument::connect() {
+  auto opened = co_await client_.reconnect();
+  if (!opened) co_return opened;
+  tracking_ = false;
+  times_.reset();
+  const auto& cfg = client_.settings();
+  if (cfg.double_precision >= 0) {
+    co_return co_await simple(com_set_double_precision_request(cfg.double_precision),
+                              cfg.timeout.normal);
+  }
+  co_return result<void>{};
+}
+
+void geocom_instrument::close() {
+  client_.close();
+  tracking_ = false;
+}
+
+bool geocom_instrument::is_connected() const {
+  return client_.is_open();
+}
+
+asio::awaitable<result<drivers::identity>> geocom_instrument::identify() {
+  const auto t = client_.settings().timeout.normal;
+  auto name = co_await typed(csv_get_instrument_name_request(), t, parse_csv_get_instrument_name);
+  if (!name) co_return name.error();
+  auto serial = co_await typed(csv_get_instrument_no_request(), t, parse_csv_get_instrument_no);
+  if (!serial) co_return serial.error();
+  auto sw = co_await typed(com_get_sw_version_request(), t, parse_com_get_sw_version);
+  if (!sw) co_return sw.error();
+  co_return drivers::identity{name->name, std::to_string(serial->serial),
+                              std::to_string(sw->release) + "." + std::to_string(sw->version) +
+                                  "." + std::to_string(sw->subversion)};
+}
+
+namespace {
+drivers::level_status to_level_status(const lev_get_status_reply& s) {
+  return {s.state == levelling_state::level, s.cross_incline, s.length_incline,
+          s.compensator_range};
+}
+}  // namespace
+
+asio::awaitable<result<drivers::level_status>> geocom_instrument::read_level() {
+  auto s = co_await typed(lev_get_status_request(), client_.settings().timeout.normal,
+                          parse_lev_get_status);
+  if (!s) co_return s.error();
+  co_return to_level_status(*s);
+}
+
+asio::awaitable<result<drivers::level_status>> geocom_instrument::level() {
+  const auto& t = client_.settings().timeout;
+  if (auto started = co_await simple(lev_start_levelling_request(), t.normal); !started) {
+    co_return started.error();
+  }
+  const auto deadline = steady_clock::now() + t.levelling;
+  while (true) {
+    auto s = co_await typed(lev_get_status_request(), t.normal, parse_lev_get_status);
+    if (!s) co_return s.error();
+    if (s->state == levelling_state::level) co_return to_level_status(*s);
+    if (s->state == levelling_state::failed) co_return make_error_code(client_errc::vendor_failed);
+    if (steady_clock::now() + t.poll_interval > deadline) {
+      co_return make_error_code(client_errc::timeout);
+    }
+    co_await pause(t.poll_interval);
+  }
+}
+
+asio::awaitable<result<drivers::north_seek_result>> geocom_instrument::north_seek() {
+  const auto& t = client_.settings().timeout;
+  if (auto started = co_await simple(gyr_start_north_seek_request(), t.normal); !started) {
+    co_return started.error();
+  }
+  const auto deadline = steady_clock::now() + t.north_seek;
+  while (true) {
+    auto s = co_await typed(gyr_get_north_seek_result_request(), t.normal,
+                            parse_gyr_get_north_seek_result);
+    if (!s) co_return s.error();
+    if (s->state == north_seek_state::done) {
+      co_return drivers::north_seek_result{s->hz, s->gyro_azimuth, s->sigma, s->elapsed};
+    }
+    if (s->state == north_seek_state::failed) {
+      co_return make_error_code(client_errc::vendor_failed);
+    }
+    if (steady_clock::now() + t.poll_interval > deadline) {
+      co_return make_error_code(client_errc::timeout);
+    }
+    co_await pause(t.poll_interval);
+  }
+}
+
+asio::awaitable<result<void>> geocom_instrument::point_at(double hz, double v) {
+  co_return co_await simple(
+      aut_make_positioning_request(hz, v, pos_mode::precise, atr_mode::position),
+      client_.settings().timeout.positioning);
+}
+
+asio::awaitable<result<void>> geocom_instrument::fine_adjust(drivers::search_window window) {
+  co_return co_await simple(
+      aut_fine_adjust_request(2.0 * window.hz_half_width, 2.0 * window.v_half_width),
+      client_.settings().timeout.fine_adjust);
+}
+
+asio::awaitable<result<void>> geocom_instrument::search(drivers::search_window window) {
+  co_return co_await simple(
+      aut_search_request(2.0 * window.hz_half_width, 2.0 * window.v_half_width),
+      client_.settings().timeout.search);
+}
+
+asio::awaitable<result<void>> geocom_instrument::power_search(drivers::search_window window,
+                                                              double min_range_m,
+                                                              double max_range_m) {
+  const auto& t = client_.settings().timeout;
+  auto here = co_await typed(tmc_get_angle5_request(incline_prg::automatic), t.normal,
+                             parse_tmc_get_angle5);
+  if (!here) co_return here.error();
+  if (auto r =
+          co_await simple(aut_set_search_area_request(here->hz, here->v, 2.0 * window.hz_half_width,
+                                                      2.0 * window.v_half_width, true),
+                          t.normal);
+      !r) {
+    co_return r;
+  }
+  if (auto r = co_await simple(aut_ps_enable_range_request(true), t.normal); !r) co_return r;
+  const auto min_m = static_cast<std::int64_t>(std::floor(std::max(min_range_m, 0.0)));
+  const auto max_m = static_cast<std::int64_t>(std::ceil(std::max(max_range_m, min_range_m)));
+  if (auto r = co_await simple(aut_ps_set_range_request(min_m, max_m), t.normal); !r) co_return r;
+  co_return co_await simple(aut_ps_search_window_request(), t.power_search);
+}
+
+asio::awaitable<result<void>> geocom_instrument::lock_in() {
+  const auto& t = client_.settings().timeout;
+  if (auto r = co_await simple(aus_set_user_lock_state_request(true), t.normal); !r) co_return r;
+  co_return co_await simple(aut_lock_in_request(), t.lock_in);
+}
+
+asio::awaitable<result<bool>> geocom_instrument::lock_status() {
+  auto s = co_await typed(mot_read_lock_status_request(), client_.settings().timeout.normal,
+                          parse_mot_read_lock_status);
+  if (!s) co_return result<bool>(boost::system::in_place_error, s.error());
+  co_return s->status == lock_status::locked_in;
+}
+
+asio::awaitable<result<drivers::measurement>> geocom_instrument::measure() {
+  const auto& cfg = client_.settings();
+  if (!tracking_) {
+    auto started = co_await simple(
+        tmc_do_measure_request(measure_prg::def_dist, incline_prg::automatic), cfg.timeout.normal);
+    if (!started) co_return started.error();
+  }
+  auto answered =
+      co_await client_.call(tmc_get_full_meas_request(cfg.meas_wait, incline_prg::automatic),
+                            cfg.timeout.measure + cfg.meas_wait);
+  if (!answered) co_return answered.error();
+  auto full = parse_tmc_get_full_meas(answered->message);
+  if (!full) co_return full.error();
+
+  drivers::measurement m;
+  m.hz = full->hz;
+  m.v = full->v;
+  m.cross_incline = full->cross_incline;
+  m.length_incline = full->length_incline;
+  m.received_at = answered->received_at;
+  m.rc = full->rc;
+  m.rc_severity = rc_severity(full->rc);
+  if (full->rc == static_cast<int>(errc::tmc_angle_ok)) {
+    // Angles only: no distance, and its time stamp means nothing.
+    m.measured_at = times_.without_instrument_time(m.received_at);
+  } else {
+    m.slope = full->slope_distance;
+    m.measured_at = times_.map(full->dist_time, m.received_at);
+  }
+  co_return m;
+}
+
+asio::awaitable<result<void>> geocom_instrument::start_tracking() {
+  auto r = co_await simple(tmc_do_measure_request(measure_prg::trk_dist, incline_prg::automatic),
+                           client_.settings().timeout.normal);
+  if (r) tracking_ = true;
+  co_return r;
+}
+
+asio::awaitable<result<void>> geocom_instrument::stop_tracking() {
+  const auto t = client_.settings().timeout.normal;
+  auto stopped =
+      co_await simple(tmc_do_measure_request(measure_prg::stop, incline_prg::automatic), t);
+  if (!stopped) co_return stopped;
+  tracking_ = false;
+  co_return co_await simple(aus_set_user_lock_state_request(false), t);
+}
+
+asio::awaitable<result<void>> geocom_instrument::set_prism_constant(double metres) {
+  co_return co_await simple(tmc_set_prism_corr_request(metres), client_.settings().timeout.normal);
+}
+
+asio::awaitable<result<void>> geocom_instrument::set_edm_mode(drivers::edm_mode mode) {
+  edm_mode_code code = edm_mode_code::single_standard;
+  switch (mode) {
+    case drivers::edm_mode::single_standard:
+      code = edm_mode_code::single_standard;
+      break;
+    case drivers::edm_mode::single_fast:
+      code = edm_mode_code::single_fast;
+      break;
+    case drivers::edm_mode::tracking_continuous:
+      code = edm_mode_code::cont_dynamic;
+      break;
+  }
+  co_return co_await simple(tmc_set_edm_mode_request(code), client_.settings().timeout.normal);
+}
+
+}  // namespace gyrorts::geocom

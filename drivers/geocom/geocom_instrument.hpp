@@ -1,0 +1,67 @@
+// geocom_instrument.hpp: drivers::instrument over GeoCOM (published RPCs plus the vendor
+// extensions).
+#pragma once
+
+#include "drivers/geocom/client.hpp"
+#include "drivers/geocom/config.hpp"
+#include "drivers/geocom/time_mapper.hpp"
+#include "drivers/geocom/typed_reply.hpp"
+#include "drivers/instrument.hpp"
+
+#include <boost/asio/any_io_executor.hpp>
+
+namespace gyrorts::geocom {
+
+// Every operation is a short sequence of RPCs (see docs/geocom.md, "Operations"). Run its
+// coroutines on executor() (the client's strand). Warnings (rc severity warning) do not fail an
+// operation; measure() reports them in measurement::rc and rc_severity. Search windows are given
+// as half-widths; GeoCOM's search ranges are full widths, so they are sent doubled.
+class geocom_instrument final : public drivers::instrument {
+ public:
+  geocom_instrument(boost::asio::any_io_executor executor, config settings);
+
+  geocom_client::executor_type executor() const { return client_.get_executor(); }
+  geocom_client& client() noexcept { return client_; }
+  const time_mapper& times() const noexcept { return times_; }
+
+  boost::asio::awaitable<drivers::result<void>> connect() override;
+  void close() override;
+  bool is_connected() const override;
+
+  boost::asio::awaitable<drivers::result<drivers::identity>> identify() override;
+
+  boost::asio::awaitable<drivers::result<drivers::level_status>> level() override;
+  boost::asio::awaitable<drivers::result<drivers::level_status>> read_level() override;
+  boost::asio::awaitable<drivers::result<drivers::north_seek_result>> north_seek() override;
+
+  boost::asio::awaitable<drivers::result<void>> point_at(double hz, double v) override;
+  boost::asio::awaitable<drivers::result<void>> fine_adjust(drivers::search_window window) override;
+  boost::asio::awaitable<drivers::result<void>> search(drivers::search_window window) override;
+  boost::asio::awaitable<drivers::result<void>> power_search(drivers::search_window window,
+                                                             double min_range_m,
+                                                             double max_range_m) override;
+  boost::asio::awaitable<drivers::result<void>> lock_in() override;
+  boost::asio::awaitable<drivers::result<bool>> lock_status() override;
+
+  boost::asio::awaitable<drivers::result<drivers::measurement>> measure() override;
+  boost::asio::awaitable<drivers::result<void>> start_tracking() override;
+  boost::asio::awaitable<drivers::result<void>> stop_tracking() override;
+
+  boost::asio::awaitable<drivers::result<void>> set_prism_constant(double metres) override;
+  boost::asio::awaitable<drivers::result<void>> set_edm_mode(drivers::edm_mode mode) override;
+
+ private:
+  // Sends a request whose reply is only an rc; ok and warnings succeed.
+  boost::asio::awaitable<drivers::result<void>> simple(request message,
+                                                       std::chrono::milliseconds timeout);
+  template <class Parser>
+  auto typed(request message, std::chrono::milliseconds timeout, Parser parse)
+      -> boost::asio::awaitable<decltype(parse(std::declval<const reply&>()))>;
+  boost::asio::awaitable<void> pause(std::chrono::milliseconds delay);
+
+  geocom_client client_;
+  time_mapper times_;
+  bool tracking_ = false;
+};
+
+}  // namespace gyrorts::geocom

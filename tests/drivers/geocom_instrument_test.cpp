@@ -1,0 +1,277 @@
+// geocom_instrument_test.cpp: the instrument operations against a scripted GeoCOM instrument.
+#include "drivers/geocom/geocom_instrument.hpp"
+#include "drivers/geocom/rpc.hpp"
+#include "tests/drivers/scripted_peer.hpp"
+
+#include <boost/asio/co_spawn.hpp>
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace gyrorts::geocom {
+namespace {
+
+namespace asio = boost::asio;
+using namespace std::chrono_literals;
+using testing::answer;
+using testing::scripted_peer;
+using testing::seen_request;
+using testing::step;
+
+// A small fake instrument: fixed answers, levelling and north seek that finish after two polls.
+struct fake_instrument {
+  int level_polls = 0;
+  int seek_polls = 0;
+  int full_meas_rc = 0;
+  std::int64_t dist_age_ms = 0;  // how old the distance is when TMC_GetFullMeas answers
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+
+  std::int64_t now_ms() const {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
+                                                                 start)
+               .count() +
+           1'000'000;
+  }
+
+  std::vector<step> operator()(const seen_request& r) {
+    const request& q = r.parsed;
+    switch (q.rpc) {
+      case rpc::csv_get_instrument_name:
+        return {answer(q, 0, {"\"TS60\""})};
+      case rpc::csv_get_instrument_no:
+        return {answer(q, 0, {"1234567"})};
+      case rpc::com_get_sw_version:
+        return {answer(q, 0, {"7", "2", "1"})};
+      case rpc::lev_get_status: {
+        const int state = level_polls++ < 2 ? 1 : 2;
+        return {answer(q, 0, {std::to_string(state), "0.0001", "-0.00005", "0.0007"})};
+      }
+      case rpc::gyr_get_north_seek_result: {
+        if (seek_polls++ < 2) return {answer(q, 0, {"1", "0", "0", "0", "1000"})};
+        return {answer(q, 0, {"2", "0.75", "1.25", "0.000436", "481000"})};
+      }
+      case rpc::tmc_get_angle5:
+        return {answer(q, 0, {"3.25", "1.5"})};
+      case rpc::mot_read_lock_status:
+        return {answer(q, 0, {"1"})};
+      case rpc::tmc_get_full_meas:
+        if (full_meas_rc == 1292) return {answer(q, 1292)};
+        return {answer(q, full_meas_rc,
+                       {"0.5", "1.5", "0.0000048", "0.0001", "-0.0002", "0.00001", "76.588",
+                        std::to_string(now_ms() - dist_age_ms)})};
+      case rpc::aut_fine_adjust:
+        return {answer(q, 8716)};  // a warning: the operation still succeeds
+      case rpc::aut_search:
+        return {answer(q, 8710)};  // no target
+      default:
+        return {answer(q, 0)};
+    }
+  }
+};
+
+config fast_config(std::uint16_t port) {
+  config c;
+  c.port = port;
+  c.timeout.poll_interval = 5ms;
+  c.latency = 2ms;
+  c.reconnect_attempts = 1;
+  return c;
+}
+
+template <class Body>
+void run(asio::io_context& io, geocom_instrument& inst, Body body) {
+  bool done = false;
+  asio::co_spawn(
+      inst.executor(),
+      [&]() -> asio::awaitable<void> {
+        co_await body();
+        done = true;
+        io.stop();
+      },
+      [](std::exception_ptr e) {
+        if (e) std::rethrow_exception(e);
+      });
+  io.run_for(20s);
+  ASSERT_TRUE(done);
+}
+
+std::vector<std::string> wires(const scripted_peer& peer) {
+  std::vector<std::string> out;
+  for (const auto& r : peer.requests()) out.push_back(r.wire);
+  return out;
+}
+
+TEST(GeocomInstrument, ConnectIdentifyLevelNorthSeek) {
+  asio::io_context io;
+  fake_instrument fake;
+  scripted_peer peer(io, std::ref(fake));
+  geocom_instrument inst(io.get_executor(), fast_config(peer.port()));
+  run(io, inst, [&]() -> asio::awaitable<void> {
+    EXPECT_TRUE(co_await inst.connect());
+    EXPECT_TRUE(inst.is_connected());
+    auto id = co_await inst.identify();
+    EXPECT_TRUE(id);
+    if (id) {
+      EXPECT_EQ(id->name, "TS60");
+      EXPECT_EQ(id->serial, "1234567");
+      EXPECT_EQ(id->sw_version, "7.2.1");
+    }
+    auto lev = co_await inst.level();
+    EXPECT_TRUE(lev);
+    if (lev) {
+      EXPECT_TRUE(lev->level);
+      EXPECT_EQ(lev->compensator_range_rad, 0.0007);
+    }
+    auto seek = co_await inst.north_seek();
+    EXPECT_TRUE(seek);
+    if (seek) {
+      EXPECT_EQ(seek->hz, 0.75);
+      EXPECT_EQ(seek->gyro_azimuth, 1.25);
+      EXPECT_EQ(seek->sigma, 0.000436);
+      EXPECT_EQ(seek->duration, 481000ms);
+    }
+  });
+  const std::vector<std::string> expected{
+      "%R1Q,107,0:15", "%R1Q,5004,1:",  "%R1Q,5003,2:",   "%R1Q,110,3:",
+      "%R1Q,31004,4:", "%R1Q,31003,5:", "%R1Q,31003,6:",  "%R1Q,31003,7:",
+      "%R1Q,31001,8:", "%R1Q,31002,9:", "%R1Q,31002,10:", "%R1Q,31002,11:",
+  };
+  EXPECT_EQ(wires(peer), expected);
+}
+
+TEST(GeocomInstrument, PointingSearchesAndLock) {
+  asio::io_context io;
+  fake_instrument fake;
+  scripted_peer peer(io, std::ref(fake));
+  config c = fast_config(peer.port());
+  c.double_precision = -1;  // not sent
+  geocom_instrument inst(io.get_executor(), c);
+  run(io, inst, [&]() -> asio::awaitable<void> {
+    EXPECT_TRUE(co_await inst.connect());
+    EXPECT_TRUE(co_await inst.point_at(0.75, 1.625));
+    EXPECT_TRUE(co_await inst.fine_adjust({0.03125, 0.015625}));  // rc 8716 is a warning
+    auto no_target = co_await inst.search({0.125, 0.0625});
+    EXPECT_FALSE(no_target);
+    if (!no_target) {
+      EXPECT_EQ(no_target.error(), errc::aut_no_target);
+    }
+    EXPECT_TRUE(co_await inst.power_search({0.25, 0.125}, 2.5, 150.2));
+    EXPECT_TRUE(co_await inst.lock_in());
+    auto locked = co_await inst.lock_status();
+    EXPECT_TRUE(locked && *locked);
+    EXPECT_TRUE(co_await inst.set_prism_constant(-0.0175));
+    EXPECT_TRUE(co_await inst.set_edm_mode(drivers::edm_mode::tracking_continuous));
+  });
+  const std::vector<std::string> expected{
+      "%R1Q,9027,0:0.75,1.625,1,0,0",
+      "%R1Q,9037,1:0.0625,0.03125,0",
+      "%R1Q,9029,2:0.25,0.125,0",
+      "%R1Q,2107,3:1",
+      "%R1Q,9043,4:3.25,1.5,0.5,0.25,1",
+      "%R1Q,9048,5:1",
+      "%R1Q,9047,6:2,151",
+      "%R1Q,9052,7:",
+      "%R1Q,18007,8:1",
+      "%R1Q,9013,9:",
+      "%R1Q,6021,10:",
+      "%R1Q,2024,11:-0.0175",
+      "%R1Q,2020,12:7",
+  };
+  EXPECT_EQ(wires(peer), expected);
+}
+
+TEST(GeocomInstrument, MeasureMapsInstrumentTime) {
+  asio::io_context io;
+  fake_instrument fake;
+  scripted_peer peer(io, std::ref(fake));
+  config c = fast_config(peer.port());
+  c.double_precision = -1;
+  geocom_instrument inst(io.get_executor(), c);
+  run(io, inst, [&]() -> asio::awaitable<void> {
+    EXPECT_TRUE(co_await inst.connect());
+    auto fresh = co_await inst.measure();
+    EXPECT_TRUE(fresh);
+    if (!fresh) co_return;
+    EXPECT_EQ(fresh->hz, 0.5);
+    EXPECT_EQ(fresh->v, 1.5);
+    EXPECT_EQ(fresh->slope, 76.588);
+    EXPECT_EQ(fresh->cross_incline, 0.0001);
+    EXPECT_EQ(fresh->rc_severity, drivers::severity::ok);
+    // The first sample defines the offset: its epoch is its receipt minus the latency.
+    EXPECT_EQ(fresh->measured_at, fresh->received_at - 2ms);
+
+    fake.dist_age_ms = 400;  // the next distance was taken 400 ms before the reply
+    auto old = co_await inst.measure();
+    EXPECT_TRUE(old);
+    if (!old) co_return;
+    const auto expected = old->received_at - 400ms - 2ms;
+    const auto error = old->measured_at - expected;
+    EXPECT_LT(std::chrono::abs(error), 50ms);  // loopback jitter of the two replies
+
+    fake.full_meas_rc = 1285;  // angles only
+    auto angles = co_await inst.measure();
+    EXPECT_TRUE(angles);
+    if (!angles) co_return;
+    EXPECT_FALSE(angles->slope);
+    EXPECT_EQ(angles->rc, 1285);
+    EXPECT_EQ(angles->rc_severity, drivers::severity::warning);
+    EXPECT_EQ(angles->measured_at, angles->received_at - 2ms);
+
+    fake.full_meas_rc = 1292;
+    auto failed = co_await inst.measure();
+    EXPECT_FALSE(failed);
+    if (!failed) {
+      EXPECT_EQ(failed.error(), errc::tmc_dist_error);
+    }
+
+    EXPECT_TRUE(co_await inst.start_tracking());
+    fake.full_meas_rc = 0;
+    EXPECT_TRUE(co_await inst.measure());  // tracking: no TMC_DoMeasure before it
+    EXPECT_TRUE(co_await inst.stop_tracking());
+  });
+  const auto w = wires(peer);
+  ASSERT_EQ(w.size(), 12u);
+  EXPECT_EQ(w[0], "%R1Q,2008,0:1,1");
+  EXPECT_EQ(w[1], "%R1Q,2167,1:1000,1");
+  EXPECT_EQ(w[8], "%R1Q,2008,8:2,1");
+  EXPECT_EQ(w[9], "%R1Q,2167,9:1000,1");
+  EXPECT_EQ(w[10], "%R1Q,2008,10:0,1");
+  EXPECT_EQ(w[11], "%R1Q,18007,11:0");
+}
+
+TEST(GeocomInstrument, VendorFailureAndLevellingTimeout) {
+  asio::io_context io;
+  int polls = 0;
+  scripted_peer peer(io, [&](const seen_request& r) {
+    if (r.parsed.rpc == rpc::gyr_get_north_seek_result) {
+      return std::vector<step>{answer(r.parsed, 0, {"3", "0", "0", "0", "20"})};
+    }
+    if (r.parsed.rpc == rpc::lev_get_status) {
+      ++polls;
+      return std::vector<step>{answer(r.parsed, 0, {"1", "0.01", "0.01", "0.0007"})};
+    }
+    return std::vector<step>{answer(r.parsed, 0)};
+  });
+  config c = fast_config(peer.port());
+  c.double_precision = -1;
+  c.timeout.levelling = 60ms;
+  c.timeout.poll_interval = 10ms;
+  geocom_instrument inst(io.get_executor(), c);
+  run(io, inst, [&]() -> asio::awaitable<void> {
+    auto seek = co_await inst.north_seek();
+    EXPECT_FALSE(seek);
+    if (!seek) {
+      EXPECT_EQ(seek.error(), client_errc::vendor_failed);
+    }
+    auto lev = co_await inst.level();
+    EXPECT_FALSE(lev);
+    if (!lev) {
+      EXPECT_EQ(lev.error(), client_errc::timeout);
+    }
+  });
+  EXPECT_GE(polls, 2);
+}
+
+}  // namespace
+}  // namespace gyrorts::geocom
