@@ -1,10 +1,13 @@
-// allocation_test.cpp: the per-fix path (compute_fix, the Kalman filter) never touches the heap.
+// allocation_test.cpp: the per-fix path (compute_fix, the Kalman filter) never touches the heap:
+// neither operator new (counted) nor Eigen's own allocator (forbidden, EIGEN_RUNTIME_NO_MALLOC).
 #include "geo/kalman.hpp"
 #include "geo/polar.hpp"
 #include "tests/geo/allocation_counter.hpp"
 #include "tests/geo/paper_geometry.hpp"
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Core>
 
 namespace gyrorts::geo {
 namespace {
@@ -18,6 +21,25 @@ TEST(Allocation, CounterSeesAnAllocation) {
   delete kept;
 }
 
+// Forbids Eigen heap allocation for its lifetime: one would trap (see tests/geo/CMakeLists.txt).
+struct no_eigen_malloc {
+  no_eigen_malloc() { Eigen::internal::set_is_malloc_allowed(false); }
+  ~no_eigen_malloc() { Eigen::internal::set_is_malloc_allowed(true); }
+  no_eigen_malloc(const no_eigen_malloc&) = delete;
+  no_eigen_malloc& operator=(const no_eigen_malloc&) = delete;
+};
+
+TEST(AllocationDeathTest, EigenHeapAllocationTrapsWhenForbidden) {
+  EXPECT_DEATH(
+      {
+        const no_eigen_malloc guard;
+        Eigen::MatrixXd big(40, 40);
+        big.setZero();
+        kept = big.data();
+      },
+      "");
+}
+
 TEST(Allocation, PolarFixWithCovarianceAllocatesNothing) {
   const test::paper_layout g;
   const sigma_model sigma;
@@ -28,6 +50,7 @@ TEST(Allocation, PolarFixWithCovarianceAllocatesNothing) {
       test::observe(g.station, g.omega, 0.0, g.targets[2], 0.0, g.params);
   double sink = 0.0;
   const long before = test::heap_allocations.load();
+  const no_eigen_malloc guard;
   for (int i = 0; i < 1000; ++i) {
     polar_observation o = to_t;
     o.hz += 1e-9 * i;
@@ -47,6 +70,7 @@ TEST(Allocation, KalmanUpdateAndPredictionAllocateNothing) {
   filter.update(0.0, g.targets[0], Eigen::Matrix3d::Identity() * 1e-6);
   double sink = 0.0;
   const long before = test::heap_allocations.load();
+  const no_eigen_malloc guard;
   for (int i = 1; i < 1000; ++i) {
     grid_point p = g.targets[0];
     p.easting += 0.2 * i / 3.0;

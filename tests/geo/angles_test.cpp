@@ -58,5 +58,31 @@ TEST(Angles, DifferenceAcrossZero) {
   EXPECT_LT(angle_difference(pi, 0.0), pi);
 }
 
+TEST(Angles, NormalizeToPlusMinusPi) {
+  EXPECT_DOUBLE_EQ(normalize_pi(1.5 * pi), -0.5 * pi);
+  EXPECT_DOUBLE_EQ(normalize_pi(-1.5 * pi), 0.5 * pi);
+  EXPECT_DOUBLE_EQ(normalize_pi(pi), -pi);  // [-pi, pi): +pi maps to -pi
+  for (double a = -20.0; a < 20.0; a += 0.37) {
+    const double n = normalize_pi(a);
+    EXPECT_GE(n, -pi);
+    EXPECT_LT(n, pi);
+    // The same direction: an integer number of turns apart.
+    const double turns = (a - n) / two_pi;
+    EXPECT_NEAR(turns, std::round(turns), 1e-12);
+  }
+}
+
+TEST(Angles, NegativeDmsAndGonRoundTrip) {
+  const double rad = -dms_to_rad({false, 12, 34, 56.789});
+  const dms back = rad_to_dms(rad);
+  EXPECT_TRUE(back.negative);
+  EXPECT_EQ(back.degrees, 12);
+  EXPECT_EQ(back.minutes, 34);
+  EXPECT_NEAR(back.seconds, 56.789, 1e-8);
+  // 1 gon = 0.9 deg = 3240".
+  EXPECT_NEAR(rad_to_arcsec(gon_to_rad(1.0)), 3240.0, 1e-9);
+  EXPECT_NEAR(rad_to_gon(gon_to_rad(399.9999)), 399.9999, 1e-10);
+}
+
 }  // namespace
 }  // namespace gyrorts::geo
