@@ -6,12 +6,20 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 namespace gyrorts::geo {
 namespace {
+
+std::string scientific(double value) {
+  std::ostringstream out;
+  out << std::scientific << std::setprecision(2) << value;
+  return out.str();
+}
 
 struct reference_point {
   double lat, lon, cm, northing, easting, convergence_arcsec, scale;
@@ -61,9 +69,9 @@ TEST(Crs, GridCoordinatesConvergenceAndScaleMatchGeographicLib) {
     worst_convergence = std::max(worst_convergence, dconv);
     worst_scale = std::max(worst_scale, dscale);
   }
-  RecordProperty("worst_position_m", std::to_string(worst_position));
-  RecordProperty("worst_convergence_arcsec", std::to_string(worst_convergence));
-  RecordProperty("worst_scale", std::to_string(worst_scale));
+  RecordProperty("worst_position_m", scientific(worst_position));
+  RecordProperty("worst_convergence_arcsec", scientific(worst_convergence));
+  RecordProperty("worst_scale", scientific(worst_scale));
 }
 
 TEST(Crs, InverseReturnsTheReferenceLatLon) {
