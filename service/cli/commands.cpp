@@ -8,11 +8,17 @@ namespace gyrorts::cli {
 // Add one line per subcommand; declare its function here.
 int version_command(std::span<char* const> args);
 int geo_command(std::span<char* const> args);
+int migrate_command(std::span<char* const> args);
+int serve_command(std::span<char* const> args);
+int geocom_command(std::span<char* const> args);
 
 std::span<const command> commands() {
   static const std::array table{
+      command{"serve", "run the service (--config FILE)", serve_command},
       command{"version", "print the version", version_command},
       command{"geo", "meridian convergence and scale, gyro error (geo help)", geo_command},
+      command{"migrate", "apply the database migrations (--db URL)", migrate_command},
+      command{"geocom", "send one GeoCOM request, print the reply as JSON", geocom_command},
   };
   return table;
 }

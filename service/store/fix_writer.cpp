@@ -1,0 +1,336 @@
+// fix_writer.cpp: the writer thread: batching, (re)connection, journal replay and fallback.
+#include "service/store/fix_writer.hpp"
+
+#include "service/store/db_sink.hpp"
+#include "service/store/pg_util.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace gyrorts::service::store {
+
+namespace {
+
+writer_options checked(writer_options o) {
+  if (o.journal_dir.empty()) throw std::invalid_argument("fix_writer: journal_dir is required");
+  if (o.batch_rows == 0 || o.queue_capacity == 0 || o.replay_rows == 0)
+    throw std::invalid_argument("fix_writer: batch_rows, queue_capacity, replay_rows must be > 0");
+  return o;
+}
+
+}  // namespace
+
+class fix_writer::connection_state {
+ public:
+  connection_state(const std::string& url, int srid) : conn_(connect(url, "gyrorts-writer")) {
+    ensure_fixes_srid(*conn_, srid);
+    sink_ = std::make_unique<db_sink>(*conn_, srid);
+  }
+  db_sink& sink() { return *sink_; }
+
+ private:
+  std::unique_ptr<pqxx::connection> conn_;
+  std::unique_ptr<db_sink> sink_;
+};
+
+fix_writer::fix_writer(writer_options options)
+    : opt_(checked(std::move(options))),
+      journal_(opt_.journal_dir, opt_.journal_segment_bytes),
+      ceiling_(opt_.journal_dir / "seq-ceiling", opt_.seq_reserve) {
+  const std::size_t initial = std::min(opt_.queue_capacity, opt_.batch_rows * 4);
+  queue_.fixes.reserve(initial);
+  thread_ = std::thread([this] { run(); });
+}
+
+fix_writer::~fix_writer() { stop(); }
+
+bool fix_writer::full_locked() const {
+  return queue_.fixes.size() + queue_.events.size() + queue_.setups.size() >= opt_.queue_capacity;
+}
+
+void fix_writer::overflow(const journal_entry& entry) {
+  try {
+    journal_.append(std::span<const journal_entry>(&entry, 1));
+  } catch (const std::exception& e) {
+    lost_.fetch_add(1);
+    set_error(std::string("journal write failed, record lost: ") + e.what());
+  }
+}
+
+void fix_writer::submit(service::fix f) {
+  submitted_.fetch_add(1, std::memory_order_relaxed);
+  std::unique_lock lk(m_);
+  auto [it, inserted] = submitted_max_.try_emplace(f.station, f.seq);
+  if (!inserted) it->second = std::max(it->second, f.seq);
+  if (stopping_ || full_locked()) {
+    lk.unlock();
+    overflowed_.fetch_add(1, std::memory_order_relaxed);
+    overflow(journal_entry(std::move(f)));
+    return;
+  }
+  queue_.fixes.push_back(std::move(f));
+  const bool wake = queue_.fixes.size() == opt_.batch_rows;
+  lk.unlock();
+  if (wake) cv_.notify_one();
+}
+
+void fix_writer::submit(service::station_event e) {
+  std::unique_lock lk(m_);
+  if (stopping_ || full_locked()) {
+    lk.unlock();
+    overflow(journal_entry(std::move(e)));
+    return;
+  }
+  queue_.events.push_back(std::move(e));
+}
+
+void fix_writer::submit(service::setup_record s) {
+  std::unique_lock lk(m_);
+  if (stopping_ || full_locked()) {
+    lk.unlock();
+    overflow(journal_entry(std::move(s)));
+    return;
+  }
+  queue_.setups.push_back(std::move(s));
+}
+
+void fix_writer::stop() {
+  {
+    const std::lock_guard lk(m_);
+    stopping_ = true;
+  }
+  cv_.notify_one();
+  if (thread_.joinable()) thread_.join();
+}
+
+void fix_writer::set_error(const std::string& what) {
+  const std::lock_guard lk(error_m_);
+  last_error_ = what;
+  last_error_at_ = std::chrono::system_clock::now();
+}
+
+void fix_writer::fail(const std::string& what) {
+  conn_.reset();
+  db_up_ = false;
+  next_connect_ = std::chrono::steady_clock::now() + opt_.reconnect_interval;
+  set_error(what);
+}
+
+bool fix_writer::connect_if_due() {
+  if (conn_) return true;
+  if (opt_.db_url.empty() || std::chrono::steady_clock::now() < next_connect_) return false;
+  try {
+    conn_ = std::make_unique<connection_state>(opt_.db_url, opt_.srid);
+    db_up_ = true;
+    return true;
+  } catch (const std::exception& e) {
+    fail(e.what());
+    return false;
+  }
+}
+
+bool fix_writer::write_to_db(const batch& b, bool replayed) {
+  try {
+    ceiling_.cover(b.fixes);
+  } catch (const std::exception& e) {
+    set_error(std::string("cannot save the seq ceiling: ") + e.what());
+  }
+  try {
+    const batch_result r = conn_->sink().write(b.fixes, b.events, b.setups);
+    (replayed ? rows_replayed_ : rows_committed_).fetch_add(r.fixes_inserted);
+    rows_duplicate_.fetch_add(r.fixes_ignored);
+    events_committed_.fetch_add(r.events_inserted);
+    setups_committed_.fetch_add(r.setups_inserted);
+    batches_committed_.fetch_add(1);
+    const std::lock_guard lk(error_m_);
+    last_commit_at_ = std::chrono::system_clock::now();
+    return true;
+  } catch (const std::exception& e) {
+    fail(std::string("writing to PostgreSQL failed: ") + e.what());
+    return false;
+  }
+}
+
+void fix_writer::write_to_journal(const batch& b) {
+  try {
+    journal_.append(b.fixes, b.events, b.setups);
+  } catch (const std::exception& e) {
+    lost_.fetch_add(b.fixes.size() + b.events.size() + b.setups.size());
+    set_error(std::string("journal write failed, records lost: ") + e.what());
+  }
+}
+
+bool fix_writer::replay_journal() {
+  std::vector<std::filesystem::path> segments;
+  try {
+    segments = journal_.rotate();
+  } catch (const std::exception& e) {
+    set_error(std::string("journal rotation failed: ") + e.what());
+    return false;
+  }
+  batch chunk;
+  for (const auto& seg : segments) {
+    segment_contents contents;
+    try {
+      contents = read_segment(seg);
+    } catch (const std::exception& e) {
+      set_error(e.what());
+      return false;
+    }
+    for (std::size_t i = 0; i < contents.entries.size(); ++i) {
+      auto& entry = contents.entries[i];
+      if (auto* f = std::get_if<service::fix>(&entry)) chunk.fixes.push_back(std::move(*f));
+      if (auto* e = std::get_if<service::station_event>(&entry))
+        chunk.events.push_back(std::move(*e));
+      if (auto* s = std::get_if<service::setup_record>(&entry))
+        chunk.setups.push_back(std::move(*s));
+      const bool last = i + 1 == contents.entries.size();
+      const std::size_t n = chunk.fixes.size() + chunk.events.size() + chunk.setups.size();
+      if (n >= opt_.replay_rows || (last && n > 0)) {
+        if (!write_to_db(chunk, true)) return false;
+        chunk.clear();
+      }
+    }
+    try {
+      journal_.remove(seg);  // only after everything in it is committed
+    } catch (const std::exception& e) {
+      set_error(e.what());
+      return false;
+    }
+  }
+  return true;
+}
+
+void fix_writer::run() {
+  batch b;
+  bool replayed_once = false;
+  for (;;) {
+    bool stop_now = false;
+    {
+      std::unique_lock lk(m_);
+      cv_.wait_for(lk, opt_.batch_interval,
+                   [&] { return stopping_ || queue_.fixes.size() >= opt_.batch_rows; });
+      std::swap(b, queue_);
+      writing_ = !b.empty();
+      stop_now = stopping_;
+    }
+    try {
+      if (connect_if_due() && (!replayed_once || journal_.stats().records > 0))
+        replayed_once = replay_journal();
+      if (!b.empty() && !(conn_ && write_to_db(b, false))) write_to_journal(b);
+      // A last chance for what submit() sent to the journal while this batch was written.
+      if (stop_now && conn_ && journal_.stats().records > 0) replay_journal();
+      if (journal_.dirty()) journal_.sync();
+    } catch (const std::exception& e) {
+      set_error(std::string("writer: ") + e.what());
+    }
+    b.clear();
+    const std::lock_guard lk(m_);
+    writing_ = false;
+    if (stop_now && queue_.empty()) break;
+  }
+}
+
+bool fix_writer::wait_idle(std::chrono::milliseconds timeout) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    bool idle = false;
+    {
+      const std::lock_guard lk(m_);
+      idle = queue_.empty() && !writing_;
+    }
+    if (idle && journal_.stats().records == 0) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+writer_stats fix_writer::stats() const {
+  writer_stats s;
+  s.db_up = db_up_.load();
+  {
+    const std::lock_guard lk(m_);
+    s.queue_depth = queue_.fixes.size() + queue_.events.size() + queue_.setups.size();
+  }
+  s.queue_capacity = opt_.queue_capacity;
+  s.submitted = submitted_.load();
+  s.overflowed = overflowed_.load();
+  s.rows_committed = rows_committed_.load();
+  s.rows_replayed = rows_replayed_.load();
+  s.rows_duplicate = rows_duplicate_.load();
+  s.events_committed = events_committed_.load();
+  s.setups_committed = setups_committed_.load();
+  s.batches_committed = batches_committed_.load();
+  const journal_stats j = journal_.stats();
+  s.journal_bytes = j.bytes;
+  s.journal_records = j.records;
+  s.journal_appended = j.appended;
+  s.journal_synced = j.synced;
+  s.journal_ignored_bytes = j.ignored_bytes;
+  s.lost = lost_.load();
+  const std::lock_guard lk(error_m_);
+  s.last_error = last_error_;
+  s.last_error_at = last_error_at_;
+  s.last_commit_at = last_commit_at_;
+  return s;
+}
+
+std::int64_t fix_writer::max_seq(const std::string& station) const {
+  std::int64_t best = 0;
+  {
+    const std::lock_guard lk(m_);
+    if (const auto it = submitted_max_.find(station); it != submitted_max_.end())
+      best = it->second;
+  }
+  if (const auto j = journal_.max_seq(station)) best = std::max(best, *j);
+  bool from_db = false;
+  if (!opt_.db_url.empty()) {
+    try {
+      auto c = connect(opt_.db_url, "gyrorts-max-seq");
+      pqxx::nontransaction tx(*c);
+      const auto r =
+          tx.exec_params1("SELECT coalesce(max(seq), 0) FROM fixes WHERE station = $1", station);
+      best = std::max(best, r[0].as<std::int64_t>());
+      from_db = true;
+    } catch (const std::exception&) {  // the database is down: the ceiling stands in for it
+    }
+  }
+  if (const auto c = ceiling_.get(station); c && !from_db) best = std::max(best, *c);
+  return best;
+}
+
+std::string metrics_text(const writer_stats& s) {
+  std::ostringstream o;
+  const auto metric = [&](const char* name, const char* type, const char* help, auto value) {
+    o << "# HELP gyrorts_store_" << name << " " << help << "\n# TYPE gyrorts_store_" << name
+      << " " << type << "\ngyrorts_store_" << name << " " << value << "\n";
+  };
+  metric("db_up", "gauge", "1 when the writer is connected to PostgreSQL", s.db_up ? 1 : 0);
+  metric("queue_depth", "gauge", "records in memory waiting for the writer", s.queue_depth);
+  metric("queue_capacity", "gauge", "records the queue holds before the journal", s.queue_capacity);
+  metric("fixes_submitted_total", "counter", "fixes submitted", s.submitted);
+  metric("fixes_overflowed_total", "counter", "fixes sent to the journal, queue full",
+         s.overflowed);
+  metric("fixes_committed_total", "counter", "new fixes committed from the queue",
+         s.rows_committed);
+  metric("fixes_replayed_total", "counter", "new fixes committed from the journal",
+         s.rows_replayed);
+  metric("fixes_duplicate_total", "counter", "fixes already stored, ignored", s.rows_duplicate);
+  metric("events_committed_total", "counter", "station events committed", s.events_committed);
+  metric("setups_committed_total", "counter", "set-ups committed", s.setups_committed);
+  metric("batches_committed_total", "counter", "transactions committed", s.batches_committed);
+  metric("journal_bytes", "gauge", "bytes in the journal waiting for the database",
+         s.journal_bytes);
+  metric("journal_records", "gauge", "records in the journal waiting for the database",
+         s.journal_records);
+  metric("journal_appended_total", "counter", "records appended to the journal",
+         s.journal_appended);
+  metric("records_lost_total", "counter", "records the journal could not take", s.lost);
+  const auto commit_s =
+      std::chrono::duration<double>(s.last_commit_at.time_since_epoch()).count();
+  metric("last_commit_timestamp_seconds", "gauge", "time of the last commit", commit_s);
+  return o.str();
+}
+
+}  // namespace gyrorts::service::store

@@ -1,0 +1,49 @@
+// journal_codec.hpp: the journal's binary record format (length, CRC-32, type, payload) for fixes,
+// station events and set-ups.
+#pragma once
+
+#include "service/fix.hpp"
+#include "service/setup_record.hpp"
+#include "service/station_event.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+
+namespace gyrorts::service::store {
+
+// A segment file opens with this 16-byte header: magic "GYRTSJNL", u32 version, u32 zero.
+inline constexpr std::string_view journal_magic = "GYRTSJNL";
+inline constexpr std::uint32_t journal_version = 1;
+inline constexpr std::size_t journal_header_size = 16;
+
+// Record layout (little-endian): u32 body length, u32 CRC-32 of the body, then the body: u8 type
+// (1 fix, 2 event, 3 set-up) and the payload. A body longer than this is corrupt.
+inline constexpr std::size_t record_prefix_size = 8;
+inline constexpr std::uint32_t max_record_body = 1u << 20;
+
+enum class record_type : std::uint8_t { fix = 1, event = 2, setup = 3 };
+
+using journal_entry = std::variant<service::fix, service::station_event, service::setup_record>;
+
+std::string journal_header();
+bool is_journal_header(std::string_view bytes);
+
+// Appends one complete record (prefix and body) to `out`.
+void encode_record(const service::fix& f, std::string& out);
+void encode_record(const service::station_event& e, std::string& out);
+void encode_record(const service::setup_record& s, std::string& out);
+void encode_record(const journal_entry& entry, std::string& out);
+
+// Decodes the record at the start of `bytes`. Returns the entry and the bytes it used, or nothing
+// when the record is incomplete (a torn tail), its CRC does not match, or its body is malformed.
+struct decoded_record {
+  journal_entry entry;
+  std::size_t size = 0;
+};
+std::optional<decoded_record> decode_record(std::string_view bytes);
+
+}  // namespace gyrorts::service::store

@@ -1,0 +1,210 @@
+// journal_test.cpp: CRC-32, the record codec, torn tails, segments, rotation and the directory lock.
+#include "service/store/crc32.hpp"
+#include "service/store/journal.hpp"
+#include "service/store/journal_codec.hpp"
+#include "tests/store/record_equality.hpp"
+#include "tests/store/test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <cmath>
+#include <limits>
+
+namespace gyrorts::store_test {
+namespace {
+
+namespace fs = std::filesystem;
+using service::store::journal;
+using service::store::journal_entry;
+
+std::vector<fs::path> segments_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".jnl") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_all(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << bytes;
+}
+
+TEST(Crc32, PublishedCheckValue) {
+  // CRC-32/ISO-HDLC check value from the CRC catalogue (reveng): 0xCBF43926.
+  EXPECT_EQ(service::store::crc32("123456789"), 0xCBF43926u);
+  EXPECT_EQ(service::store::crc32(""), 0u);
+  EXPECT_EQ(service::store::crc32("6789", service::store::crc32("12345")),
+            service::store::crc32("123456789"));
+}
+
+TEST(JournalCodec, RoundTripsEveryKind) {
+  auto f = make_fix("st-1", 42);
+  f.measured_at += std::chrono::nanoseconds(789);  // the journal keeps nanoseconds
+  f.position.height = -0.0;
+  f.velocity[2] = std::numeric_limits<double>::infinity();
+  const auto e = make_event("st-1", 4);
+  const auto s = make_setup("st-1", 3);
+  std::string bytes;
+  service::store::encode_record(f, bytes);
+  service::store::encode_record(e, bytes);
+  service::store::encode_record(s, bytes);
+
+  std::string_view rest = bytes;
+  auto r1 = service::store::decode_record(rest);
+  ASSERT_TRUE(r1);
+  expect_same(std::get<service::fix>(r1->entry), f);
+  EXPECT_TRUE(std::signbit(std::get<service::fix>(r1->entry).position.height));
+  rest.remove_prefix(r1->size);
+  auto r2 = service::store::decode_record(rest);
+  ASSERT_TRUE(r2);
+  expect_same(std::get<service::station_event>(r2->entry), e);
+  rest.remove_prefix(r2->size);
+  auto r3 = service::store::decode_record(rest);
+  ASSERT_TRUE(r3);
+  const auto& s2 = std::get<service::setup_record>(r3->entry);
+  expect_same_but_residuals(s2, s);
+  EXPECT_EQ(s2.residuals_json, s.residuals_json);
+  rest.remove_prefix(r3->size);
+  EXPECT_TRUE(rest.empty());
+}
+
+TEST(JournalCodec, EveryTruncationAndEveryFlippedByteIsRejected) {
+  std::string rec;
+  service::store::encode_record(make_fix("st-1", 7), rec);
+  ASSERT_TRUE(service::store::decode_record(rec));
+  for (std::size_t n = 0; n < rec.size(); ++n)
+    EXPECT_FALSE(service::store::decode_record(std::string_view(rec).substr(0, n))) << n;
+  for (std::size_t i = 0; i < rec.size(); ++i) {
+    std::string bad = rec;
+    bad[i] = static_cast<char>(bad[i] ^ 0x5A);
+    EXPECT_FALSE(service::store::decode_record(bad)) << "byte " << i;
+  }
+}
+
+TEST(Journal, AppendsAreReadBackInOrderAfterReopen) {
+  temp_dir dir;
+  std::vector<service::fix> fixes;
+  for (int i = 1; i <= 10; ++i) fixes.push_back(make_fix("st-1", i));
+  const std::vector events{make_event("st-1", 0), make_event("st-1", 1)};
+  const std::vector setups{make_setup("st-1", 1)};
+  {
+    journal j(dir.path());
+    j.append(fixes, events, setups);
+    EXPECT_TRUE(j.dirty());
+    j.sync();
+    EXPECT_FALSE(j.dirty());
+    EXPECT_EQ(j.stats().records, 13u);
+    EXPECT_EQ(j.stats().synced, 13u);
+  }
+  const auto segs = segments_in(dir.path());
+  ASSERT_EQ(segs.size(), 1u);
+  const auto c = service::store::read_segment(segs[0]);
+  ASSERT_EQ(c.entries.size(), 13u);
+  EXPECT_EQ(c.ignored_bytes, 0u);
+  for (std::size_t i = 0; i < 10; ++i) expect_same(std::get<service::fix>(c.entries[i]), fixes[i]);
+  expect_same(std::get<service::station_event>(c.entries[11]), events[1]);
+  journal reopened(dir.path());
+  EXPECT_EQ(reopened.stats().records, 13u);
+  EXPECT_EQ(reopened.stats().segments, 1u);
+}
+
+TEST(Journal, TornTailIsIgnoredAtEveryCut) {
+  temp_dir dir;
+  std::vector<service::fix> fixes;
+  for (int i = 1; i <= 5; ++i) fixes.push_back(make_fix("st-1", i));
+  {
+    journal j(dir.path());
+    j.append(fixes);
+  }
+  const fs::path seg = segments_in(dir.path()).at(0);
+  const std::string whole = read_all(seg);
+  std::string last;
+  service::store::encode_record(fixes.back(), last);
+  const std::size_t four = whole.size() - last.size();
+  for (std::size_t cut = four; cut < whole.size(); ++cut) {
+    write_all(seg, whole.substr(0, cut));
+    const auto c = service::store::read_segment(seg);
+    ASSERT_EQ(c.entries.size(), 4u) << cut;
+    EXPECT_EQ(c.valid_bytes, four);
+    EXPECT_EQ(c.ignored_bytes, cut - four);
+  }
+  write_all(seg, whole + std::string("\x13\x00\x00\x00garbage after the records", 29));
+  EXPECT_EQ(service::store::read_segment(seg).entries.size(), 5u);
+  write_all(seg, whole.substr(0, 5));  // even the header torn
+  EXPECT_EQ(service::store::read_segment(seg).entries.size(), 0u);
+}
+
+TEST(Journal, NeverAppendsToASegmentOfAnEarlierRun) {
+  temp_dir dir;
+  { journal(dir.path()).append(std::vector{make_fix("st-1", 1)}); }
+  const std::string before = read_all(segments_in(dir.path()).at(0));
+  { journal(dir.path()).append(std::vector{make_fix("st-1", 2)}); }
+  const auto segs = segments_in(dir.path());
+  ASSERT_EQ(segs.size(), 2u);
+  EXPECT_EQ(read_all(segs[0]), before);
+}
+
+TEST(Journal, RotateReturnsClosedSegmentsAndRemoveCutsThem) {
+  temp_dir dir;
+  journal j(dir.path());
+  j.append(std::vector{make_fix("st-1", 1), make_fix("st-1", 2)});
+  const auto first = j.rotate();
+  ASSERT_EQ(first.size(), 1u);
+  j.append(std::vector{make_fix("st-1", 3)});
+  const auto both = j.rotate();
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_EQ(both[0], first[0]);
+  j.remove(both[0]);
+  EXPECT_EQ(j.stats().records, 1u);
+  EXPECT_EQ(j.stats().segments, 1u);
+  EXPECT_FALSE(fs::exists(both[0]));
+  j.remove(both[1]);
+  EXPECT_EQ(j.stats().records, 0u);
+  EXPECT_TRUE(segments_in(dir.path()).empty());
+}
+
+TEST(Journal, LargeAppendsRollOverToNewSegments) {
+  temp_dir dir;
+  journal j(dir.path(), 2000);
+  for (int i = 1; i <= 40; ++i) j.append(std::vector{make_fix("st-1", i)});
+  j.sync();
+  const auto segs = segments_in(dir.path());
+  EXPECT_GT(segs.size(), 2u);
+  std::size_t n = 0;
+  std::int64_t expect = 1;
+  for (const auto& s : segs)
+    for (const auto& e : service::store::read_segment(s).entries) {
+      EXPECT_EQ(std::get<service::fix>(e).seq, expect++);
+      ++n;
+    }
+  EXPECT_EQ(n, 40u);
+}
+
+TEST(Journal, SecondUserOfTheDirectoryIsRefused) {
+  temp_dir dir;
+  journal j(dir.path());
+  EXPECT_THROW(journal(dir.path()), std::runtime_error);
+}
+
+TEST(Journal, MaxSeqPerStationSurvivesReopen) {
+  temp_dir dir;
+  {
+    journal j(dir.path());
+    j.append(std::vector{make_fix("A", 5), make_fix("A", 9), make_fix("A", 7), make_fix("B", 2)});
+  }
+  journal j(dir.path());
+  EXPECT_EQ(j.max_seq("A"), 9);
+  EXPECT_EQ(j.max_seq("B"), 2);
+  EXPECT_FALSE(j.max_seq("C"));
+}
+
+}  // namespace
+}  // namespace gyrorts::store_test
