@@ -48,4 +48,9 @@ struct config {
   std::size_t max_line = 64 * 1024;           // framer limit
 };
 
+// The timeout class of an RPC: positioning, fine adjust, search, PowerSearch, lock-in and the
+// measuring RPCs get their own; everything else `normal`. (Polled vendor operations are bounded
+// as a whole by `levelling` and `north_seek`, each poll by `normal`.)
+std::chrono::milliseconds timeout_for(std::uint32_t rpc, const timeouts& t);
+
 }  // namespace gyrorts::geocom
