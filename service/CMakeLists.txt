@@ -2,6 +2,7 @@
 add_library(gyrorts_service STATIC
   cli/commands.cpp
   cli/geo_command.cpp
+  cli/geocom_command.cpp
   cli/version_command.cpp
 )
 target_include_directories(gyrorts_service PUBLIC ${PROJECT_SOURCE_DIR})
