@@ -8,3 +8,9 @@ gyrorts_add_test(geocom_tests LABEL unit
 gyrorts_add_test(geocom_command_tests LABEL unit
   SOURCES geocom_command_test.cpp ${PROJECT_SOURCE_DIR}/service/cli/geocom_command.cpp
   LIBS gyrorts_drivers nlohmann_json::nlohmann_json)
+
+# The libFuzzer target (framer + reply parser) built with clang and run for 20 s; clang and
+# libclang-rt-14-dev come from scripts/bootstrap. A crash fails the test.
+add_test(NAME geocom_fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 20)
+set_tests_properties(geocom_fuzz_smoke PROPERTIES
+  LABELS unit TIMEOUT 600 ENVIRONMENT "GYRORTS_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz")
