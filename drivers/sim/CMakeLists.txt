@@ -10,8 +10,17 @@ add_library(gyrorts_sim STATIC
   engine_measure.cpp
   engine_aut.cpp
   engine_vendor.cpp
+  truth_log.cpp
+  simulator.cpp
+  control_routes.cpp
+  geocom_server.cpp
+  control_server.cpp
+  cli.cpp
 )
 target_include_directories(gyrorts_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gyrorts_sim
   PUBLIC gyrorts_drivers gyrorts_geo nlohmann_json::nlohmann_json
   PRIVATE gyrorts_warnings)
+
+add_executable(gyrorts-sim main.cpp)
+target_link_libraries(gyrorts-sim PRIVATE gyrorts_sim gyrorts_warnings)

@@ -1,0 +1,37 @@
+// cli.hpp: gyrorts-sim's command line (parsed into options, or a usage error).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace gyrorts::sim {
+
+struct host_port {
+  std::string host;
+  std::uint16_t port = 0;  // 0: any free port (printed on start)
+};
+
+struct cli_options {
+  std::string scene;
+  host_port listen;
+  std::optional<host_port> control;
+  std::string truth_log;
+  std::optional<std::uint64_t> seed;
+  bool help = false;
+};
+
+struct cli_error {
+  std::string message;
+};
+
+// gyrorts-sim --scene FILE --listen HOST:PORT [--control HOST:PORT] [--truth-log FILE] [--seed N]
+std::variant<cli_options, cli_error> parse_cli(const std::vector<std::string>& args);
+std::optional<host_port> parse_host_port(const std::string& text);
+bool is_loopback(const std::string& host);
+
+extern const char* const usage_text;
+
+}  // namespace gyrorts::sim

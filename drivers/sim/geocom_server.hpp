@@ -1,0 +1,41 @@
+// geocom_server.hpp: the simulator's GeoCOM TCP port: one client at a time, like a serial line
+// (a new connection replaces the old one), each line answered in order after its delay.
+#pragma once
+
+#include "drivers/sim/simulator.hpp"
+
+#include <boost/asio/awaitable.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+
+#include <cstdint>
+#include <memory>
+
+namespace gyrorts::sim {
+
+class geocom_server {
+ public:
+  // Binds at once (throws boost::system::system_error when it cannot).
+  geocom_server(boost::asio::io_context& io, const boost::asio::ip::tcp::endpoint& at,
+                simulator& sim);
+
+  std::uint16_t port() const;
+  void start();
+  void stop();
+  // Closes the current client's connection (it sees EOF). False when none was connected.
+  bool drop();
+
+ private:
+  boost::asio::awaitable<void> accept_loop();
+  boost::asio::awaitable<void> session(std::shared_ptr<boost::asio::ip::tcp::socket> socket,
+                                       std::uint64_t generation);
+  boost::asio::awaitable<void> wait_until(sim_time at);
+
+  boost::asio::io_context& io_;
+  boost::asio::ip::tcp::acceptor acceptor_;
+  simulator& sim_;
+  std::shared_ptr<boost::asio::ip::tcp::socket> current_;
+  std::uint64_t generation_ = 0;
+};
+
+}  // namespace gyrorts::sim
