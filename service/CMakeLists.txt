@@ -1,6 +1,5 @@
 # service: station state machine, automatic mode, node manager, fix hub, store, config, CLI, main.
 add_library(gyrorts_service STATIC
-  cli/commands.cpp
   cli/geo_command.cpp
   cli/geocom_command.cpp
   cli/version_command.cpp
@@ -18,5 +17,13 @@ foreach(sub station store config hub analysis)
   endif()
 endforeach()
 
-add_executable(gyrorts main.cpp)
+# The executable holds the command table and the commands that need the api (serve).
+add_executable(gyrorts
+  main.cpp
+  cli/commands.cpp
+  cli/serve_command.cpp
+  ${PROJECT_SOURCE_DIR}/api/service_backend.cpp
+)
+target_compile_definitions(gyrorts PRIVATE
+  GYRORTS_DEFAULT_DASHBOARD_DIR="${PROJECT_SOURCE_DIR}/api/dashboard")
 target_link_libraries(gyrorts PRIVATE gyrorts_service gyrorts_api gyrorts_warnings)

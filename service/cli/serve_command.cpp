@@ -1,11 +1,11 @@
 // serve_command.cpp: `gyrorts serve`: config, migrations, store, stations, API, graceful shutdown.
 #include "api/server.hpp"
 #include "api/service_backend.hpp"
-#include "drivers/geocom/geocom_instrument.hpp"
 #include "geo/crs.hpp"
 #include "service/cli/command.hpp"
 #include "service/config/config.hpp"
 #include "service/hub/fix_hub.hpp"
+#include "service/station/instrument_factory.hpp"
 #include "service/station/node_manager.hpp"
 #include "service/store/fix_writer.hpp"
 #include "service/store/migrations.hpp"
@@ -75,7 +75,8 @@ serve_options parse_args(std::span<char* const> args) {
 std::pair<std::string, std::uint16_t> split_host_port(const std::string& text,
                                                       const std::string& key) {
   const auto colon = text.rfind(':');
-  if (colon == std::string::npos || colon == 0) throw service::config_error(key, "must be HOST:PORT");
+  if (colon == std::string::npos || colon == 0)
+    throw service::config_error(key, "must be HOST:PORT");
   const std::string port_text = text.substr(colon + 1);
   char* end = nullptr;
   const long port = std::strtol(port_text.c_str(), &end, 10);
@@ -90,7 +91,8 @@ void apply_overrides(service::service_config& c, const serve_options& o) {
   if (o.db) c.database.url = *o.db;
   for (const auto& spec : o.instruments) {
     const auto eq = spec.find('=');
-    if (eq == std::string::npos) throw service::config_error("--instrument", "must be STATION=HOST:PORT");
+    if (eq == std::string::npos)
+      throw service::config_error("--instrument", "must be STATION=HOST:PORT");
     const std::string id = spec.substr(0, eq);
     bool found = false;
     for (auto& s : c.stations) {
@@ -115,8 +117,8 @@ api::server_config server_config_of(const service::service_config& c) {
   s.max_body_bytes = c.api.max_body_bytes;
   s.allow_anonymous_reads = c.api.allow_anonymous_reads;
   for (const auto& t : c.api.tokens)
-    s.tokens.push_back({t.token, t.role == "operator" ? api::role::operator_ : api::role::viewer,
-                        t.name});
+    s.tokens.push_back(
+        {t.token, t.role == "operator" ? api::role::operator_ : api::role::viewer, t.name});
   if (!c.api.dashboard_dir.empty()) {
     s.dashboard_dir = c.api.dashboard_dir;
   } else if (const char* env = std::getenv("GYRORTS_DASHBOARD_DIR"); env && *env) {
@@ -125,22 +127,6 @@ api::server_config server_config_of(const service::service_config& c) {
     s.dashboard_dir = GYRORTS_DEFAULT_DASHBOARD_DIR;
   }
   return s;
-}
-
-geocom::instrument_options instrument_options_of(const service::station_config& s) {
-  geocom::instrument_options o;
-  o.transport = s.instrument.transport == "serial" ? geocom::transport_kind::serial
-                                                   : geocom::transport_kind::tcp;
-  o.host = s.instrument.host;
-  o.port = s.instrument.port;
-  o.device = s.instrument.device;
-  o.baud = s.instrument.baud;
-  o.parity = s.instrument.parity;
-  o.latency = s.instrument.latency;
-  o.request_timeout = s.instrument.request_timeout;
-  o.search_timeout = s.instrument.search_timeout;
-  o.north_seek_timeout = s.instrument.north_seek_timeout;
-  return o;
 }
 
 }  // namespace
@@ -204,23 +190,30 @@ int serve_command(std::span<char* const> args) {
     hub.publish(e);
     writer.submit(e);
   };
-  sinks.on_setup = [&](const service::setup_record& s) { writer.submit(s); };
-  sinks.last_seq = [&](std::string_view station) { return writer.max_seq(std::string(station)); };
+  sinks.on_setup = [&](const service::setup_record& s) {
+    writer.submit(s);
+  };
+  sinks.last_seq = [&](std::string_view station) {
+    return writer.max_seq(std::string(station));
+  };
   service::node_manager nodes(
       io.get_executor(), config,
       [&](const service::station_config& s) -> std::unique_ptr<drivers::instrument> {
-        return std::make_unique<geocom::geocom_instrument>(io.get_executor(),
-                                                           instrument_options_of(s));
+        return service::make_geocom_instrument(io.get_executor(), s);
       },
       sinks);
 
   api::store_queries sq;
-  sq.database_up = [&] { return writer.stats().db_up; };
+  sq.database_up = [&] {
+    return writer.stats().db_up;
+  };
   sq.queue_depth = [&] {
     const auto st = writer.stats();
     return st.queue_depth + st.journal_records;
   };
-  sq.metrics = [&] { return service::store::metrics_text(writer.stats()); };
+  sq.metrics = [&] {
+    return service::store::metrics_text(writer.stats());
+  };
   if (queries) {
     sq.tracks = [&](const api::track_query& q) {
       service::store::track_query sq2{q.target, q.station, q.from, q.to, q.limit};

@@ -6,4 +6,5 @@ target_sources(gyrorts_service PRIVATE
   station_setup_jobs.cpp
   station_tracking.cpp
   node_manager.cpp
+  instrument_factory.cpp
 )

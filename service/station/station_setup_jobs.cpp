@@ -226,7 +226,12 @@ void station::finish_setup(const geo::station_setup& setup, std::string method,
                            std::string residuals, double sigma0, std::string quality) {
   setup_ = setup;
   control_point_failures_ = 0;
-  setup_id_ = next_setup_id_++;
+  // Set-up ids: increasing per station across restarts (milliseconds of the set-up epoch).
+  const auto now_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(clock::now().time_since_epoch())
+          .count();
+  setup_id_ = std::max<std::int64_t>(next_setup_id_, now_ms);
+  next_setup_id_ = setup_id_ + 1;
   setup_record record;
   record.id = setup_id_;
   record.station = config_.id;

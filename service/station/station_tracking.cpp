@@ -236,7 +236,10 @@ void station::publish_fix(const drivers::measurement& m, const target_config& ta
     it = filters_.emplace(target.id, geo::cv_kalman(params)).first;
   }
   const auto update =
-      it->second.update(seconds_since_epoch(m.measured_at), pf.position, pf.covariance);
+      it->second.update(seconds_since_epoch(m.measured_at), pf.position,
+                                        pf.observation_covariance);
+  // The filter's R is this sight's own covariance: the set-up's error is common to every fix of a
+  // set-up and would only loosen the gate.
   if (!update.accepted) f.quality |= quality_kalman_rejected;
   const auto& state = it->second.state();
   f.smoothed = state.position;
