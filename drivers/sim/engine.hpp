@@ -152,7 +152,7 @@ class instrument_engine {
     int rc = 0;
     std::optional<std::size_t> prism;
   };
-  acquisition acquire(sim_time t, double hz_half, double v_half);
+  acquisition acquire(sim_time start, sim_time end, double hz_half, double v_half);
   // Turn the telescope (losing the lock), then with atr == 1 fine-adjust onto a prism.
   engine_output position(sim_time now, pointing target, std::int64_t atr);
 

@@ -14,7 +14,6 @@ using namespace detail;
 
 namespace {
 
-constexpr double min_sin_v = 0.05;
 constexpr sim_time lock_step = std::chrono::milliseconds(20);
 constexpr sim_time::rep max_lock_steps = 200000;
 
@@ -126,18 +125,20 @@ void instrument_engine::update_lock(sim_time now) {
   lock_.checked = now;
 }
 
-instrument_engine::acquisition instrument_engine::acquire(sim_time t, double hz_half,
-                                                          double v_half) {
+instrument_engine::acquisition instrument_engine::acquire(sim_time start, sim_time end,
+                                                          double hz_half, double v_half) {
+  // The ATR sees what is in its window when it starts and follows it until it has centred it.
   const double fov = scene_.atr.fov;
-  const double fov_hz = fov / std::max(std::sin(pointing_.v), min_sin_v);
-  const auto candidates =
-      all_in_window(t, pointing_, std::max(hz_half, fov_hz), std::max(v_half, fov));
+  const auto candidates = all_in_window(
+      start, pointing_, std::max(hz_half, hz_half_for(fov, pointing_.v)), std::max(v_half, fov));
   if (candidates.empty()) return {rc_no_target, std::nullopt};
   if (!random_.chance(scene_.atr.success_probability)) return {rc_no_target, std::nullopt};
   const std::size_t best = candidates.front();
-  point_at(best, t);
+  if (!visible(best, end)) return {rc_no_target, std::nullopt};
+  point_at(best, end);
+  const double fov_hz = hz_half_for(fov, pointing_.v);
   for (const auto other : candidates) {
-    if (other != best && in_window(direction_to(other, t), pointing_, fov_hz, fov)) {
+    if (other != best && in_window(direction_to(other, end), pointing_, fov_hz, fov)) {
       return {rc_multiple_targets, std::nullopt};
     }
   }
@@ -154,8 +155,9 @@ engine_output instrument_engine::position(sim_time now, pointing target, std::in
   pointing_ = target;
   int rc = rc_ok;
   if (atr == 1) {
+    const sim_time arrived = end;
     end += from_seconds(scene_.atr.fine_adjust_duration);
-    rc = acquire(end, 0.0, 0.0).rc;
+    rc = acquire(arrived, end, 0.0, 0.0).rc;
   }
   return reply_rc(rc, end);
 }
@@ -188,7 +190,7 @@ engine_output instrument_engine::on_fine_adjust(const geocom::request& r, sim_ti
   if (motors_busy(now)) return reply_rc(rc_mot_busy, now);
   if (lock_.locked) return reply_rc(rc_ok, now);
   const sim_time end = now + from_seconds(scene_.atr.fine_adjust_duration);
-  const int rc = acquire(end, search_half(*hz), search_half(*v)).rc;
+  const int rc = acquire(now, end, search_half(*hz), search_half(*v)).rc;
   return reply_rc(rc, end);
 }
 
@@ -204,19 +206,24 @@ engine_output instrument_engine::on_search(const geocom::request& r, sim_time no
   if (candidates.empty() || !random_.chance(scene_.atr.success_probability)) {
     return reply_rc(rc_no_target, now + from_seconds(full));
   }
-  // The spiral stops once the prism enters the ATR's field of view, half a field short of it.
+  // The spiral stops once the prism enters the ATR's field of view, half a field short of it
+  // (a moving prism: where it is when the search ends).
   const std::size_t p = candidates.front();
   const pointing start = pointing_;
   point_at(p, now);
+  const double reach = std::hypot(hz_half, v_half);
+  const double first_sep = std::hypot(
+      geo::angle_difference(start.hz, pointing_.hz) * std::sin(pointing_.v), start.v - pointing_.v);
+  const sim_time end =
+      now + from_seconds(full * std::clamp(first_sep / std::max(reach, 1e-9), 0.1, 1.0));
+  point_at(p, end);
   const double dhz = geo::angle_difference(start.hz, pointing_.hz);
   const double dv = start.v - pointing_.v;
   const double sep = std::hypot(dhz * std::sin(pointing_.v), dv);
   const double keep = std::min(1.0, 0.5 * scene_.atr.fov / std::max(sep, 1e-12));
   pointing_.hz = geo::normalize_2pi(pointing_.hz + keep * dhz);
   pointing_.v += keep * dv;
-  const double reach = std::hypot(hz_half, v_half);
-  const double fraction = std::clamp(sep / std::max(reach, 1e-9), 0.1, 1.0);
-  return reply_rc(rc_ok, now + from_seconds(full * fraction));
+  return reply_rc(rc_ok, end);
 }
 
 engine_output instrument_engine::on_lock_in(const geocom::request&, sim_time now) {
@@ -224,7 +231,7 @@ engine_output instrument_engine::on_lock_in(const geocom::request&, sim_time now
   if (motors_busy(now)) return reply_rc(rc_mot_busy, now);
   if (lock_.locked) return reply_rc(rc_ok, now);
   const sim_time end = now + from_seconds(scene_.atr.fine_adjust_duration);
-  const auto got = acquire(end, 0.0, 0.0);
+  const auto got = acquire(now, end, 0.0, 0.0);
   if (got.prism) {
     lock_ = lock_track{true, *got.prism, end, std::nullopt};
   }
@@ -302,7 +309,7 @@ int instrument_engine::power_search(sim_time now, const sweep& s, sim_time& send
   for (const auto& [offset, i] : order) {
     if (!random_.chance(scene_.power_search.success_probability)) continue;
     send_at = now + from_seconds(full * offset / std::max(s.extent, 1e-9));
-    point_at(i, now);
+    point_at(i, send_at);
     return rc_ok;
   }
   send_at = now + from_seconds(full);
@@ -347,7 +354,7 @@ engine_output instrument_engine::on_ps_search_next(const geocom::request& r, sim
   }
   s.from_hz = pointing_.hz;
   s.direction = turn;
-  s.skip = scene_.atr.fov / std::max(std::sin(pointing_.v), min_sin_v);
+  s.skip = hz_half_for(scene_.atr.fov, pointing_.v);
   sim_time send_at{};
   const int rc = power_search(now, s, send_at);
   return reply_rc(rc, send_at);

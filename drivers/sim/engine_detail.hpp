@@ -4,6 +4,8 @@
 #include "drivers/geocom/codec.hpp"
 #include "drivers/geocom/errc.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 
@@ -28,6 +30,11 @@ inline constexpr int rc_proc_unavail = static_cast<int>(geocom::errc::com_proc_u
 // simulator searches half of it either side of the centre.
 inline double search_half(double full_width) {
   return 0.5 * full_width;
+}
+
+// The half-width in hz of a field `half` wide on the sky at zenith angle v (either face).
+inline double hz_half_for(double half, double v) {
+  return half / std::max(std::abs(std::sin(v)), 0.05);
 }
 
 // Typed access to a request's parameters; empty when absent or not of that type.

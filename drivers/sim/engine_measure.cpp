@@ -27,7 +27,7 @@ bool instrument_engine::compensated() const {
 std::optional<std::size_t> instrument_engine::prism_in_view(sim_time t) const {
   if (lock_.locked) return lock_.prism;
   const double half = settings_.atr_user ? scene_.atr.fov : scene_.rts.edm_beam;
-  return nearest_in_window(t, pointing_, half / std::max(std::sin(pointing_.v), 0.05), half);
+  return nearest_in_window(t, pointing_, hz_half_for(half, pointing_.v), half);
 }
 
 void instrument_engine::measure_angles(sim_time t, measured& m) {

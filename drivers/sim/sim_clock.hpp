@@ -17,8 +17,9 @@ using utc_time = std::chrono::time_point<std::chrono::system_clock, std::chrono:
 inline double to_seconds(sim_time t) {
   return std::chrono::duration<double>(t).count();
 }
+// Rounded to the nearest microsecond.
 inline sim_time from_seconds(double s) {
-  return std::chrono::duration_cast<sim_time>(std::chrono::duration<double>(s));
+  return std::chrono::round<sim_time>(std::chrono::duration<double>(s));
 }
 
 class time_base {
