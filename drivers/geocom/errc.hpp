@@ -247,6 +247,11 @@ std::string_view rc_name(int rc) noexcept;
 severity rc_severity(int rc) noexcept;
 // True when `rc` is a published code (in the table above).
 bool rc_known(int rc) noexcept;
+// True for the warnings whose reply has valid angles but no valid distance: 1285
+// TMC_ANGLE_OK, 1288 TMC_ANGLE_NOT_FULL_CORR and 1289 TMC_ANGLE_NO_ACC_GUARANTY.
+constexpr bool rc_angles_only(int rc) noexcept {
+  return rc == 1285 || rc == 1288 || rc == 1289;
+}
 
 // Failures of the codec and the client that are not GeoCOM return codes.
 enum class client_errc : int {

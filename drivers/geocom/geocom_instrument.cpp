@@ -206,7 +206,7 @@ asio::awaitable<result<drivers::measurement>> geocom_instrument::measure() {
   m.received_at = answered->received_at;
   m.rc = full->rc;
   m.rc_severity = rc_severity(full->rc);
-  if (full->rc == static_cast<int>(errc::tmc_angle_ok)) {
+  if (rc_angles_only(full->rc)) {
     // Angles only: no distance, and its time stamp means nothing.
     m.measured_at = times_.without_instrument_time(m.received_at);
   } else {

@@ -75,7 +75,7 @@ std::optional<std::string> encode_arg(std::string_view arg, char type) {
   }
 }
 
-nlohmann::json decode_value(const std::string& token, char type) {
+nlohmann::ordered_json decode_value(const std::string& token, char type) {
   switch (type) {
     case 'd':
       if (auto v = geocom::decode_double(token)) return *v;
@@ -95,20 +95,20 @@ nlohmann::json decode_value(const std::string& token, char type) {
   return token;  // hex bytes and anything that does not decode stay as sent
 }
 
-nlohmann::json to_json(std::uint32_t number, const geocom::reply& r) {
+nlohmann::ordered_json to_json(std::uint32_t number, const geocom::reply& r) {
   const int rc = r.rc_com != 0 ? r.rc_com : r.rc;
-  nlohmann::json out{{"rpc", number},
-                     {"rc", rc},
-                     {"rc_name", std::string(geocom::rc_name(rc))},
-                     {"severity", drivers::to_string(geocom::rc_severity(rc))},
-                     {"values", nlohmann::json::array()}};
+  nlohmann::ordered_json out{{"rpc", number},
+                             {"rc", rc},
+                             {"rc_name", std::string(geocom::rc_name(rc))},
+                             {"severity", drivers::to_string(geocom::rc_severity(rc))},
+                             {"values", nlohmann::ordered_json::array()}};
   if (r.rc_com != 0) out["rc_com"] = r.rc_com;
   const geocom::rpc::rpc_info* info = geocom::rpc::find(number);
   const auto fields =
       info ? geocom::rpc::fields_of(info->returns) : std::vector<geocom::rpc::field>{};
   for (std::size_t i = 0; i < r.params.size(); ++i) {
     out["values"].push_back(i < fields.size() ? decode_value(r.params[i], fields[i].type)
-                                              : nlohmann::json(r.params[i]));
+                                              : nlohmann::ordered_json(r.params[i]));
   }
   return out;
 }
@@ -220,7 +220,7 @@ int geocom_command(std::span<char* const> args) {
     std::cerr << "gyrorts geocom: no reply: " << outcome.error().message() << "\n";
     return 2;
   }
-  const nlohmann::json out = to_json(req.rpc, outcome->message);
+  const nlohmann::ordered_json out = to_json(req.rpc, outcome->message);
   std::cout << out.dump() << "\n";
   return out["severity"] == "error" ? 1 : 0;
 }

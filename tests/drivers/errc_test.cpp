@@ -49,6 +49,14 @@ TEST(ReturnCodes, Severities) {
   }
 }
 
+TEST(ReturnCodes, AnglesOnlyWarnings) {
+  for (int rc : {1285, 1288, 1289}) {
+    EXPECT_TRUE(rc_angles_only(rc)) << rc;
+    EXPECT_EQ(rc_severity(rc), severity::warning) << rc;
+  }
+  for (int rc : {0, 1283, 1284, 1292}) EXPECT_FALSE(rc_angles_only(rc)) << rc;
+}
+
 TEST(ClientCodes, HaveTheirOwnCategory) {
   const boost::system::error_code ec = client_errc::timeout;
   EXPECT_EQ(&ec.category(), &client_category());

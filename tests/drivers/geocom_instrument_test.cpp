@@ -218,6 +218,19 @@ TEST(GeocomInstrument, MeasureMapsInstrumentTime) {
     EXPECT_EQ(angles->rc_severity, drivers::severity::warning);
     EXPECT_EQ(angles->measured_at, angles->received_at - 2ms);
 
+    fake.full_meas_rc = 1288;  // angles only, not fully corrected: no distance either
+    auto not_corrected = co_await inst.measure();
+    EXPECT_TRUE(not_corrected);
+    if (!not_corrected) co_return;
+    EXPECT_FALSE(not_corrected->slope);
+    EXPECT_EQ(not_corrected->rc_severity, drivers::severity::warning);
+
+    fake.full_meas_rc = 1284;  // accuracy not guaranteed: the distance is still there
+    auto unguaranteed = co_await inst.measure();
+    EXPECT_TRUE(unguaranteed);
+    if (!unguaranteed) co_return;
+    EXPECT_EQ(unguaranteed->slope, 76.588);
+
     fake.full_meas_rc = 1292;
     auto failed = co_await inst.measure();
     EXPECT_FALSE(failed);
@@ -231,13 +244,13 @@ TEST(GeocomInstrument, MeasureMapsInstrumentTime) {
     EXPECT_TRUE(co_await inst.stop_tracking());
   });
   const auto w = wires(peer);
-  ASSERT_EQ(w.size(), 12u);
+  ASSERT_EQ(w.size(), 16u);
   EXPECT_EQ(w[0], "%R1Q,2008,0:1,1");
   EXPECT_EQ(w[1], "%R1Q,2167,1:1000,1");
-  EXPECT_EQ(w[8], "%R1Q,2008,8:2,1");
-  EXPECT_EQ(w[9], "%R1Q,2167,9:1000,1");
-  EXPECT_EQ(w[10], "%R1Q,2008,10:0,1");
-  EXPECT_EQ(w[11], "%R1Q,18007,11:0");
+  EXPECT_EQ(w[12], "%R1Q,2008,12:2,1");
+  EXPECT_EQ(w[13], "%R1Q,2167,13:1000,1");
+  EXPECT_EQ(w[14], "%R1Q,2008,14:0,1");
+  EXPECT_EQ(w[15], "%R1Q,18007,15:0");
 }
 
 TEST(GeocomInstrument, VendorFailureAndLevellingTimeout) {
