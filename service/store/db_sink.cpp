@@ -15,11 +15,24 @@ namespace gyrorts::service::store {
 namespace {
 
 constexpr std::size_t staging_columns = 18;
-const std::array<std::string, staging_columns> staging_names{
-    "station",  "target",     "setup_id",          "seq",      "measured_us",
-    "received_us", "hz",      "v",                 "slope",    "northing",
-    "easting",  "height",     "covariance",        "velocity", "smoothed_northing",
-    "smoothed_easting", "smoothed_height", "quality"};
+const std::array<std::string, staging_columns> staging_names{"station",
+                                                             "target",
+                                                             "setup_id",
+                                                             "seq",
+                                                             "measured_us",
+                                                             "received_us",
+                                                             "hz",
+                                                             "v",
+                                                             "slope",
+                                                             "northing",
+                                                             "easting",
+                                                             "height",
+                                                             "covariance",
+                                                             "velocity",
+                                                             "smoothed_northing",
+                                                             "smoothed_easting",
+                                                             "smoothed_height",
+                                                             "quality"};
 
 template <std::size_t... I>
 auto tie_all(std::array<std::string, staging_columns>& a, std::index_sequence<I...>) {
@@ -52,14 +65,20 @@ std::string valid_utf8(std::string_view s) {
   if (plain_ascii(s)) return std::string(s);
   std::string out;
   std::size_t i = 0;
-  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const auto byte = [&](std::size_t k) {
+    return static_cast<unsigned char>(s[k]);
+  };
   while (i < s.size()) {
     const unsigned char b = byte(i);
     std::size_t n = 0;
-    if (b >= 0x01 && b < 0x80) n = 1;
-    else if (b >= 0xC2 && b <= 0xDF) n = 2;
-    else if (b >= 0xE0 && b <= 0xEF) n = 3;
-    else if (b >= 0xF0 && b <= 0xF4) n = 4;
+    if (b >= 0x01 && b < 0x80)
+      n = 1;
+    else if (b >= 0xC2 && b <= 0xDF)
+      n = 2;
+    else if (b >= 0xE0 && b <= 0xEF)
+      n = 3;
+    else if (b >= 0xF0 && b <= 0xF4)
+      n = 4;
     bool ok = n > 0 && i + n <= s.size();
     for (std::size_t k = 1; ok && k < n; ++k) ok = (byte(i + k) & 0xC0) == 0x80;
     if (ok && n == 3) {  // no overlongs, no surrogates
@@ -163,7 +182,7 @@ batch_result db_sink::write(std::span<const service::fix> fixes,
       row[3] = std::to_string(f.seq);
       row[4] = std::to_string(to_micros(f.measured_at));
       row[5] = std::to_string(to_micros(f.received_at));
-      const double values[] = {f.observation.hz, f.observation.v,     f.observation.slope,
+      const double values[] = {f.observation.hz,    f.observation.v,    f.observation.slope,
                                f.position.northing, f.position.easting, f.position.height};
       for (std::size_t i = 0; i < 6; ++i) {
         row[6 + i].clear();
@@ -198,8 +217,8 @@ batch_result db_sink::write(std::span<const service::fix> fixes,
         "gyrorts_insert_setup", valid_utf8(s.station), s.id, to_micros(s.t),
         format_double(s.northing), format_double(s.easting), format_double(s.height),
         format_double(s.omega), format_double(s.convergence), format_double(s.gyro_constant),
-        format_double_array(s.covariance), valid_utf8(s.method), residuals,
-        format_double(s.sigma0), valid_utf8(s.quality));
+        format_double_array(s.covariance), valid_utf8(s.method), residuals, format_double(s.sigma0),
+        valid_utf8(s.quality));
     out.setups_inserted += static_cast<std::uint64_t>(r.affected_rows());
   }
   tx.commit();

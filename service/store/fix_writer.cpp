@@ -28,6 +28,7 @@ class fix_writer::connection_state {
     sink_ = std::make_unique<db_sink>(*conn_, srid);
   }
   db_sink& sink() { return *sink_; }
+  bool dropped() { return connection_dropped(*conn_); }
 
  private:
   std::unique_ptr<pqxx::connection> conn_;
@@ -43,7 +44,9 @@ fix_writer::fix_writer(writer_options options)
   thread_ = std::thread([this] { run(); });
 }
 
-fix_writer::~fix_writer() { stop(); }
+fix_writer::~fix_writer() {
+  stop();
+}
 
 bool fix_writer::full_locked() const {
   return queue_.fixes.size() + queue_.events.size() + queue_.setups.size() >= opt_.queue_capacity;
@@ -118,6 +121,12 @@ void fix_writer::fail(const std::string& what) {
 }
 
 bool fix_writer::connect_if_due() {
+  if (conn_ && conn_->dropped()) {  // the server went away while we were idle: try again now
+    conn_.reset();
+    db_up_ = false;
+    set_error("PostgreSQL closed the connection");
+    next_connect_ = std::chrono::steady_clock::now();
+  }
   if (conn_) return true;
   if (opt_.db_url.empty() || std::chrono::steady_clock::now() < next_connect_) return false;
   try {
@@ -280,8 +289,7 @@ std::int64_t fix_writer::max_seq(const std::string& station) const {
   std::int64_t best = 0;
   {
     const std::lock_guard lk(m_);
-    if (const auto it = submitted_max_.find(station); it != submitted_max_.end())
-      best = it->second;
+    if (const auto it = submitted_max_.find(station); it != submitted_max_.end()) best = it->second;
   }
   if (const auto j = journal_.max_seq(station)) best = std::max(best, *j);
   bool from_db = false;
@@ -303,8 +311,8 @@ std::int64_t fix_writer::max_seq(const std::string& station) const {
 std::string metrics_text(const writer_stats& s) {
   std::ostringstream o;
   const auto metric = [&](const char* name, const char* type, const char* help, auto value) {
-    o << "# HELP gyrorts_store_" << name << " " << help << "\n# TYPE gyrorts_store_" << name
-      << " " << type << "\ngyrorts_store_" << name << " " << value << "\n";
+    o << "# HELP gyrorts_store_" << name << " " << help << "\n# TYPE gyrorts_store_" << name << " "
+      << type << "\ngyrorts_store_" << name << " " << value << "\n";
   };
   metric("db_up", "gauge", "1 when the writer is connected to PostgreSQL", s.db_up ? 1 : 0);
   metric("queue_depth", "gauge", "records in memory waiting for the writer", s.queue_depth);
@@ -327,8 +335,7 @@ std::string metrics_text(const writer_stats& s) {
   metric("journal_appended_total", "counter", "records appended to the journal",
          s.journal_appended);
   metric("records_lost_total", "counter", "records the journal could not take", s.lost);
-  const auto commit_s =
-      std::chrono::duration<double>(s.last_commit_at.time_since_epoch()).count();
+  const auto commit_s = std::chrono::duration<double>(s.last_commit_at.time_since_epoch()).count();
   metric("last_commit_timestamp_seconds", "gauge", "time of the last commit", commit_s);
   return o.str();
 }

@@ -38,18 +38,18 @@ struct writer_stats {
   bool db_up = false;
   std::size_t queue_depth = 0;  // fixes, events and set-ups in memory
   std::size_t queue_capacity = 0;
-  std::uint64_t submitted = 0;        // fixes given to submit()
-  std::uint64_t overflowed = 0;       // of those, written to the journal because the queue was full
-  std::uint64_t rows_committed = 0;   // new fixes committed from the queue
-  std::uint64_t rows_replayed = 0;    // new fixes committed from the journal
-  std::uint64_t rows_duplicate = 0;   // fixes the database already had (ignored)
+  std::uint64_t submitted = 0;       // fixes given to submit()
+  std::uint64_t overflowed = 0;      // of those, written to the journal because the queue was full
+  std::uint64_t rows_committed = 0;  // new fixes committed from the queue
+  std::uint64_t rows_replayed = 0;   // new fixes committed from the journal
+  std::uint64_t rows_duplicate = 0;  // fixes the database already had (ignored)
   std::uint64_t events_committed = 0;
   std::uint64_t setups_committed = 0;
   std::uint64_t batches_committed = 0;
-  std::uint64_t journal_bytes = 0;    // in the journal now (waiting for the database)
-  std::uint64_t journal_records = 0;  // records in the journal now
-  std::uint64_t journal_appended = 0; // records this process appended to the journal
-  std::uint64_t journal_synced = 0;   // of those, covered by an fsync
+  std::uint64_t journal_bytes = 0;          // in the journal now (waiting for the database)
+  std::uint64_t journal_records = 0;        // records in the journal now
+  std::uint64_t journal_appended = 0;       // records this process appended to the journal
+  std::uint64_t journal_synced = 0;         // of those, covered by an fsync
   std::uint64_t journal_ignored_bytes = 0;  // torn or corrupt tails found at start
   std::uint64_t lost = 0;  // records neither queued nor journaled (the journal write failed)
   std::string last_error;  // empty when none since start

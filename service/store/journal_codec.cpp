@@ -20,8 +20,12 @@ void put_u32(std::string& out, std::uint32_t v) {
 void put_u64(std::string& out, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
 }
-void put_i64(std::string& out, std::int64_t v) { put_u64(out, static_cast<std::uint64_t>(v)); }
-void put_f64(std::string& out, double v) { put_u64(out, std::bit_cast<std::uint64_t>(v)); }
+void put_i64(std::string& out, std::int64_t v) {
+  put_u64(out, static_cast<std::uint64_t>(v));
+}
+void put_f64(std::string& out, double v) {
+  put_u64(out, std::bit_cast<std::uint64_t>(v));
+}
 void put_str(std::string& out, const std::string& s) {
   put_u32(out, static_cast<std::uint32_t>(s.size()));
   out.append(s);
@@ -72,7 +76,9 @@ class reader {
     pos_ += n;
     return s;
   }
-  time_point time() { return time_point(std::chrono::duration_cast<time_point::duration>(nanoseconds(i64()))); }
+  time_point time() {
+    return time_point(std::chrono::duration_cast<time_point::duration>(nanoseconds(i64())));
+  }
 
  private:
   bool need(std::size_t n) {

@@ -50,8 +50,8 @@ std::vector<migration_file> list_migrations(const fs::path& dir) {
     if (e.path().extension() != ".sql") continue;
     std::smatch m;
     if (!std::regex_match(name, m, name_re))
-      throw migration_error(name, "migration file " + name +
-                                      " is not named NNNN_name.sql (four digits, [a-z0-9_])");
+      throw migration_error(
+          name, "migration file " + name + " is not named NNNN_name.sql (four digits, [a-z0-9_])");
     out.push_back({std::stoi(m[1].str()), name, e.path()});
   }
   std::sort(out.begin(), out.end(),
@@ -95,8 +95,8 @@ migration_report apply_migrations(const std::string& db_url, const fs::path& dir
     if (it->second.second != sums[i])
       throw migration_error(
           files[i].filename,
-          "migration " + files[i].filename + " was applied (as " + it->second.first +
-              ", sha256 " + it->second.second + ") but the file now has sha256 " + sums[i] +
+          "migration " + files[i].filename + " was applied (as " + it->second.first + ", sha256 " +
+              it->second.second + ") but the file now has sha256 " + sums[i] +
               ": an applied migration must not be edited; add a new migration instead");
     report.already_applied.push_back(files[i].filename);
   }
@@ -116,8 +116,8 @@ migration_report apply_migrations(const std::string& db_url, const fs::path& dir
           files[i].version, files[i].filename, sums[i]);
       tx.commit();
     } catch (const pqxx::broken_connection& e) {
-      throw db_unavailable(std::string("lost the connection while applying ") +
-                           files[i].filename + ": " + e.what());
+      throw db_unavailable(std::string("lost the connection while applying ") + files[i].filename +
+                           ": " + e.what());
     } catch (const pqxx::sql_error& e) {
       throw migration_error(files[i].filename,
                             "migration " + files[i].filename + " failed: " + e.what());

@@ -1,6 +1,8 @@
 // pg_util.cpp: connection strings, exact formatting of doubles and times for PostgreSQL.
 #include "service/store/pg_util.hpp"
 
+#include <poll.h>
+
 #include <charconv>
 #include <cmath>
 #include <system_error>
@@ -54,12 +56,20 @@ std::unique_ptr<pqxx::connection> connect(const std::string& url,
   }
 }
 
+bool connection_dropped(pqxx::connection& c) {
+  const int fd = c.sock();
+  if (fd < 0) return true;
+  pollfd p{fd, POLLIN, 0};
+  return ::poll(&p, 1, 0) != 0;  // data, hang-up or error on a connection that should be silent
+}
+
 std::int64_t to_micros(time_point t) {
   return std::chrono::floor<std::chrono::microseconds>(t.time_since_epoch()).count();
 }
 
 time_point from_micros(std::int64_t us) {
-  return time_point(std::chrono::duration_cast<time_point::duration>(std::chrono::microseconds(us)));
+  return time_point(
+      std::chrono::duration_cast<time_point::duration>(std::chrono::microseconds(us)));
 }
 
 void append_double(std::string& out, double v) {

@@ -28,6 +28,11 @@ std::string connection_string(const std::string& url, std::string_view applicati
 std::unique_ptr<pqxx::connection> connect(const std::string& url,
                                           std::string_view application_name);
 
+// True when an idle connection has something to read: the server closed it or sent a FATAL error
+// (shutdown, pg_terminate_backend). Checking this before using a connection discards it cleanly;
+// letting libpqxx 6.4 discover it in exec() leaks the PGresult (libpqxx PR #500, fixed in 7.x).
+bool connection_dropped(pqxx::connection& c);
+
 // Timestamps are stored with microsecond resolution (floored): these convert exactly.
 std::int64_t to_micros(time_point t);
 time_point from_micros(std::int64_t us);

@@ -17,7 +17,9 @@ const std::string fix_columns =
     " array_to_string(velocity, ','), smoothed_northing, smoothed_easting, smoothed_height,"
     " quality";
 
-double num(const pqxx::field& f) { return parse_double(f.c_str()); }
+double num(const pqxx::field& f) {
+  return parse_double(f.c_str());
+}
 
 template <std::size_t N>
 void parse_array(const pqxx::field& f, std::array<double, N>& out) {
@@ -65,13 +67,13 @@ std::string track_where(const track_query& q, std::vector<std::string>& params) 
   }
   if (q.from) {
     params.push_back(std::to_string(to_micros(*q.from)));
-    w += " AND measured_at >= " + micros_to_timestamptz("$" + std::to_string(params.size()) +
-                                                        "::bigint");
+    w += " AND measured_at >= " +
+         micros_to_timestamptz("$" + std::to_string(params.size()) + "::bigint");
   }
   if (q.to) {
     params.push_back(std::to_string(to_micros(*q.to)));
-    w += " AND measured_at <= " + micros_to_timestamptz("$" + std::to_string(params.size()) +
-                                                        "::bigint");
+    w += " AND measured_at <= " +
+         micros_to_timestamptz("$" + std::to_string(params.size()) + "::bigint");
   }
   return w;
 }
@@ -90,6 +92,7 @@ struct query_client::impl {
     const std::lock_guard lk(m);
     for (int attempt = 0;; ++attempt) {
       try {
+        if (conn && connection_dropped(*conn)) conn.reset();  // the server restarted since
         if (!conn) conn = connect(url, "gyrorts-query");
         pqxx::read_transaction tx(*conn);
         auto out = fn(tx);
@@ -111,8 +114,7 @@ query_client::~query_client() = default;
 
 std::vector<service::fix> query_client::track(const track_query& q) {
   std::vector<std::string> params;
-  const std::string sql = "SELECT " + fix_columns + " FROM fixes WHERE " +
-                          track_where(q, params) +
+  const std::string sql = "SELECT " + fix_columns + " FROM fixes WHERE " + track_where(q, params) +
                           " ORDER BY measured_at, station, seq LIMIT " + std::to_string(q.limit);
   return impl_->run([&](pqxx::transaction_base& tx) {
     std::vector<service::fix> out;
@@ -155,8 +157,8 @@ std::vector<service::fix> query_client::analysis_fixes(const std::string& target
                                                        std::optional<time_point> to) {
   track_query q{target, std::nullopt, from, to, 0};
   std::vector<std::string> params;
-  const std::string sql = "SELECT " + fix_columns + " FROM fixes WHERE " +
-                          track_where(q, params) + " ORDER BY measured_at, station, seq";
+  const std::string sql = "SELECT " + fix_columns + " FROM fixes WHERE " + track_where(q, params) +
+                          " ORDER BY measured_at, station, seq";
   return impl_->run([&](pqxx::transaction_base& tx) {
     std::vector<service::fix> out;
     for (const auto& row : tx.exec_params(sql, pqxx::prepare::make_dynamic_params(params)))

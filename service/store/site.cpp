@@ -11,7 +11,9 @@ namespace gyrorts::service::store {
 namespace {
 
 using f = std::string;  // every double goes as its exact text
-f d(double v) { return format_double(v); }
+f d(double v) {
+  return format_double(v);
+}
 
 // Deletes the rows of `table` whose id is not in `keep`.
 template <class Rows>
@@ -40,9 +42,9 @@ void save_site(const std::string& db_url, const site_rows& site, bool replace) {
         " distance_sigma_mm = excluded.distance_sigma_mm,"
         " distance_sigma_ppm = excluded.distance_sigma_ppm, latency_ms = excluded.latency_ms,"
         " updated_at = now()",
-        valid_utf8(r.id), valid_utf8(r.model), valid_utf8(r.serial_number),
-        valid_utf8(r.transport), valid_utf8(r.address), d(r.angle_sigma_arcsec),
-        d(r.distance_sigma_mm), d(r.distance_sigma_ppm), d(r.latency_ms));
+        valid_utf8(r.id), valid_utf8(r.model), valid_utf8(r.serial_number), valid_utf8(r.transport),
+        valid_utf8(r.address), d(r.angle_sigma_arcsec), d(r.distance_sigma_mm),
+        d(r.distance_sigma_ppm), d(r.latency_ms));
   for (const auto& r : site.stations)
     tx.exec_params(
         "INSERT INTO stations (id, name, instrument, approx_northing, approx_easting,"
@@ -88,30 +90,28 @@ site_rows load_site(const std::string& db_url) {
   auto c = connect(db_url, "gyrorts-site");
   pqxx::read_transaction tx(*c);
   site_rows s;
-  for (const auto& r : tx.exec(
-           "SELECT id, model, serial_number, transport, address, angle_sigma_arcsec,"
-           " distance_sigma_mm, distance_sigma_ppm, latency_ms FROM instruments ORDER BY id"))
-    s.instruments.push_back({r[0].as<f>(), r[1].as<f>(), r[2].as<f>(), r[3].as<f>(),
-                             r[4].as<f>(), parse_double(r[5].c_str()),
-                             parse_double(r[6].c_str()), parse_double(r[7].c_str()),
-                             parse_double(r[8].c_str())});
-  for (const auto& r : tx.exec(
-           "SELECT id, name, instrument, approx_northing, approx_easting, approx_height,"
-           " instrument_height FROM stations ORDER BY id"))
+  for (const auto& r :
+       tx.exec("SELECT id, model, serial_number, transport, address, angle_sigma_arcsec,"
+               " distance_sigma_mm, distance_sigma_ppm, latency_ms FROM instruments ORDER BY id"))
+    s.instruments.push_back({r[0].as<f>(), r[1].as<f>(), r[2].as<f>(), r[3].as<f>(), r[4].as<f>(),
+                             parse_double(r[5].c_str()), parse_double(r[6].c_str()),
+                             parse_double(r[7].c_str()), parse_double(r[8].c_str())});
+  for (const auto& r :
+       tx.exec("SELECT id, name, instrument, approx_northing, approx_easting, approx_height,"
+               " instrument_height FROM stations ORDER BY id"))
     s.stations.push_back({r[0].as<f>(), r[1].as<f>(), r[2].as<f>(), parse_double(r[3].c_str()),
                           parse_double(r[4].c_str()), parse_double(r[5].c_str()),
                           parse_double(r[6].c_str())});
-  for (const auto& r : tx.exec(
-           "SELECT id, name, northing, easting, height, sigma_northing, sigma_easting,"
-           " sigma_height, prism_constant, reflector_height FROM control_points ORDER BY id"))
-    s.control_points.push_back({r[0].as<f>(), r[1].as<f>(), parse_double(r[2].c_str()),
-                                parse_double(r[3].c_str()), parse_double(r[4].c_str()),
-                                parse_double(r[5].c_str()), parse_double(r[6].c_str()),
-                                parse_double(r[7].c_str()), parse_double(r[8].c_str()),
-                                parse_double(r[9].c_str())});
-  for (const auto& r : tx.exec(
-           "SELECT id, name, prism_constant, reflector_height, search_window::text,"
-           " region::text FROM targets ORDER BY id"))
+  for (const auto& r :
+       tx.exec("SELECT id, name, northing, easting, height, sigma_northing, sigma_easting,"
+               " sigma_height, prism_constant, reflector_height FROM control_points ORDER BY id"))
+    s.control_points.push_back(
+        {r[0].as<f>(), r[1].as<f>(), parse_double(r[2].c_str()), parse_double(r[3].c_str()),
+         parse_double(r[4].c_str()), parse_double(r[5].c_str()), parse_double(r[6].c_str()),
+         parse_double(r[7].c_str()), parse_double(r[8].c_str()), parse_double(r[9].c_str())});
+  for (const auto& r :
+       tx.exec("SELECT id, name, prism_constant, reflector_height, search_window::text,"
+               " region::text FROM targets ORDER BY id"))
     s.targets.push_back({r[0].as<f>(), r[1].as<f>(), parse_double(r[2].c_str()),
                          parse_double(r[3].c_str()), r[4].as<f>(), r[5].as<f>()});
   tx.commit();
@@ -125,8 +125,8 @@ std::int64_t insert_gyro_calibration(const std::string& db_url, const gyro_calib
       "INSERT INTO gyro_calibrations (instrument, calibrated_at, gyro_constant, sigma, runs,"
       " baseline, notes) VALUES ($1, " +
           micros_to_timestamptz("$2::bigint") + ", $3, $4, $5, $6::jsonb, $7) RETURNING id",
-      valid_utf8(row.instrument), to_micros(row.calibrated_at), d(row.gyro_constant),
-      d(row.sigma), row.runs, valid_utf8(row.baseline_json), valid_utf8(row.notes));
+      valid_utf8(row.instrument), to_micros(row.calibrated_at), d(row.gyro_constant), d(row.sigma),
+      row.runs, valid_utf8(row.baseline_json), valid_utf8(row.notes));
   tx.commit();
   return r[0].as<std::int64_t>();
 }

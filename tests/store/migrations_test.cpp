@@ -46,7 +46,8 @@ std::string schema_snapshot(const std::string& url) {
 }
 
 void copy_dir(const fs::path& from, const fs::path& to) {
-  for (const auto& e : fs::directory_iterator(from)) fs::copy_file(e.path(), to / e.path().filename());
+  for (const auto& e : fs::directory_iterator(from))
+    fs::copy_file(e.path(), to / e.path().filename());
 }
 
 TEST(Migrations, FromEmptyAppliesEveryFileInOrder) {
@@ -59,29 +60,31 @@ TEST(Migrations, FromEmptyAppliesEveryFileInOrder) {
 
   for (const char* table : {"instruments", "stations", "control_points", "targets",
                             "gyro_calibrations", "setups", "events", "fixes", "schema_migrations"})
-    EXPECT_EQ(query_value(db.url(), std::string("SELECT to_regclass('public.") + table +
-                                        "') IS NOT NULL"),
+    EXPECT_EQ(query_value(db.url(),
+                          std::string("SELECT to_regclass('public.") + table + "') IS NOT NULL"),
               "t")
         << table;
   EXPECT_EQ(query_value(db.url(),
                         "SELECT pg_get_constraintdef(oid) FROM pg_constraint"
                         " WHERE conrelid = 'fixes'::regclass AND contype = 'p'"),
             "PRIMARY KEY (station, seq)");
-  EXPECT_EQ(query_value(db.url(), "SELECT indexdef FROM pg_indexes WHERE indexname = "
-                                  "'fixes_target_time'"),
+  EXPECT_EQ(query_value(db.url(),
+                        "SELECT indexdef FROM pg_indexes WHERE indexname = "
+                        "'fixes_target_time'"),
             "CREATE INDEX fixes_target_time ON public.fixes USING btree (target, measured_at)");
   EXPECT_EQ(query_value(db.url(), "SELECT indexdef FROM pg_indexes WHERE indexname = 'fixes_geom'"),
             "CREATE INDEX fixes_geom ON public.fixes USING gist (geom)");
-  EXPECT_EQ(query_value(db.url(), "SELECT type || coord_dimension FROM geometry_columns"
-                                  " WHERE f_table_name = 'fixes' AND f_geometry_column = 'geom'"),
+  EXPECT_EQ(query_value(db.url(),
+                        "SELECT type || coord_dimension FROM geometry_columns"
+                        " WHERE f_table_name = 'fixes' AND f_geometry_column = 'geom'"),
             "POINT3");
 
   // The recorded checksum is the SHA-256 of the file as sha256sum computes it.
   for (const auto& name : sql_files(migrations_dir())) {
     const std::string sum =
         run("sha256sum '" + (migrations_dir() / name).string() + "' | cut -d' ' -f1");
-    EXPECT_EQ(query_value(db.url(), "SELECT checksum FROM schema_migrations WHERE filename = '" +
-                                        name + "'"),
+    EXPECT_EQ(query_value(db.url(),
+                          "SELECT checksum FROM schema_migrations WHERE filename = '" + name + "'"),
               sum)
         << name;
   }

@@ -1,7 +1,7 @@
 // queries_test.cpp: the reads behind the API: tracks (range, station, limit, order), GeoJSON,
 // analysis inputs, fixes since a seq, events newest last, set-ups, and the site tables.
-#include "service/store/fix_writer.hpp"
 #include "service/store/queries.hpp"
+#include "service/store/fix_writer.hpp"
 #include "service/store/site.hpp"
 #include "tests/store/record_equality.hpp"
 #include "tests/store/test_support.hpp"
@@ -65,7 +65,9 @@ class Queries : public ::testing::Test {
 
 TEST_F(Queries, TrackByTargetTimeRangeStationAndLimitOldestFirst) {
   query_client q(db.url());
-  const auto t = [&](int seq) { return make_fix("st-1", seq).measured_at; };
+  const auto t = [&](int seq) {
+    return make_fix("st-1", seq).measured_at;
+  };
   for (const track_query& tq :
        {track_query{"shearer", std::nullopt, std::nullopt, std::nullopt, 1000},
         track_query{"shearer", std::string("st-2"), t(10), t(30), 1000},
@@ -123,7 +125,8 @@ TEST_F(Queries, FixesSinceASeqForReplay) {
   query_client q(db.url());
   const auto got = q.fixes_since("st-2", 35, 100);
   ASSERT_EQ(got.size(), 5u);
-  for (std::size_t i = 0; i < got.size(); ++i) expect_same(got[i], make_fix("st-2", 36 + static_cast<int>(i)));
+  for (std::size_t i = 0; i < got.size(); ++i)
+    expect_same(got[i], make_fix("st-2", 36 + static_cast<int>(i)));
   EXPECT_EQ(q.fixes_since("st-2", 0, 3).back().seq, 3);
   EXPECT_EQ(q.max_seq("st-2"), 40);
   EXPECT_EQ(q.max_seq("none"), 0);
@@ -133,7 +136,8 @@ TEST_F(Queries, EventsAreTheLatestNewestLast) {
   query_client q(db.url());
   const auto got = q.events("st-1", 5);
   ASSERT_EQ(got.size(), 5u);
-  for (int i = 0; i < 5; ++i) expect_same(got[static_cast<std::size_t>(i)], make_event("st-1", 7 + i));
+  for (int i = 0; i < 5; ++i)
+    expect_same(got[static_cast<std::size_t>(i)], make_event("st-1", 7 + i));
   const auto ranged = q.events("st-1", 100, make_event("st-1", 2).t, make_event("st-1", 4).t);
   ASSERT_EQ(ranged.size(), 3u);
   expect_same(ranged[0], make_event("st-1", 2));
@@ -154,14 +158,14 @@ TEST_F(Queries, AnUnreachableDatabaseIsDbUnavailable) {
 
 TEST_F(Queries, SiteRowsRoundTripAndReplace) {
   service::store::site_rows site;
-  site.instruments.push_back({"ts60", "Leica TS60", "SN123", "tcp", "127.0.0.1:7201", 0.5, 0.6,
-                              1.0, 20.0});
+  site.instruments.push_back(
+      {"ts60", "Leica TS60", "SN123", "tcp", "127.0.0.1:7201", 0.5, 0.6, 1.0, 20.0});
   site.stations.push_back({"st-1", "support 12", "ts60", 3800100.25, 500400.125, -510.5, 1.25});
   site.control_points.push_back(
       {"K1", "backsight", 3800000.5, 500300.25, -509.75, 0.001, 0.0015, 0.002, -0.0175, 0.1});
   site.control_points.push_back({"K2", "", 1, 2, 3, 0, 0, 0, 0, 0});
-  site.targets.push_back({"shearer", "MG shearer", -0.0344, 0.5, R"({"hz_deg":[10,40]})",
-                          R"({"half_width":5})"});
+  site.targets.push_back(
+      {"shearer", "MG shearer", -0.0344, 0.5, R"({"hz_deg":[10,40]})", R"({"half_width":5})"});
   service::store::save_site(db.url(), site, true);
   auto back = service::store::load_site(db.url());
   ASSERT_EQ(back.control_points.size(), 2u);

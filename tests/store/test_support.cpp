@@ -74,9 +74,13 @@ scratch_db::~scratch_db() {
   }
 }
 
-fs::path migrations_dir() { return fs::path(GYRORTS_SOURCE_DIR) / "migrations"; }
+fs::path migrations_dir() {
+  return fs::path(GYRORTS_SOURCE_DIR) / "migrations";
+}
 
-void migrate(const std::string& url) { service::store::apply_migrations(url, migrations_dir()); }
+void migrate(const std::string& url) {
+  service::store::apply_migrations(url, migrations_dir());
+}
 
 temp_dir::temp_dir() {
   std::string tmpl = (fs::temp_directory_path() / "gyrorts-store-XXXXXX").string();
@@ -125,7 +129,9 @@ private_cluster::private_cluster() {
   url_ = run("bash '" + script_ + "' start '" + dir_.string() + "'");
 }
 
-void private_cluster::stop() { run("bash '" + script_ + "' stop '" + dir_.string() + "'"); }
+void private_cluster::stop() {
+  run("bash '" + script_ + "' stop '" + dir_.string() + "'");
+}
 
 // scripts/pg start picks a new free port each time; start the cluster again on its old port
 // instead (same options as scripts/pg), so that the URL the writer holds stays valid.
@@ -170,8 +176,8 @@ service::fix make_fix(const std::string& station, std::int64_t seq) {
   f.velocity = {0.2 + s * 1e-5, -0.0125, 1.0 / 3.0};
   f.smoothed = {f.position.northing + 0.0011, f.position.easting - 0.0007,
                 f.position.height + 0.0003};
-  f.quality = seq % 3 == 0 ? service::quality_rc_warning | service::quality_predicted
-                           : service::quality_ok;
+  f.quality =
+      seq % 3 == 0 ? service::quality_rc_warning | service::quality_predicted : service::quality_ok;
   return f;
 }
 
@@ -210,3 +216,10 @@ service::setup_record make_setup(const std::string& station, std::int64_t id) {
 }
 
 }  // namespace gyrorts::store_test
+
+// LeakSanitizer: libpqxx 6.4 leaks the PGresult of an exec() that finds the connection broken
+// (make_result() throws from encoding_id() before it owns the result; libpqxx PR #500, fixed in
+// 7.x). The outage test stops the server, so one may be in flight; nothing else is suppressed.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:PQmakeEmptyPGresult\n";
+}

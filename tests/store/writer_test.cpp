@@ -37,9 +37,10 @@ class Writer : public ::testing::Test {
   }
   writer_options options() const { return options(db.url()); }
   std::string count_summary() const {  // count, distinct seqs, min, max
-    return query_value(db.url(),
-                       "SELECT count(*) || ' ' || count(DISTINCT seq) || ' ' || coalesce(min(seq), 0)"
-                       " || ' ' || coalesce(max(seq), 0) FROM fixes");
+    return query_value(
+        db.url(),
+        "SELECT count(*) || ' ' || count(DISTINCT seq) || ' ' || coalesce(min(seq), 0)"
+        " || ' ' || coalesce(max(seq), 0) FROM fixes");
   }
   scratch_db db;
   temp_dir journal;
@@ -47,7 +48,7 @@ class Writer : public ::testing::Test {
 
 TEST_F(Writer, EveryColumnRoundTrips) {
   std::vector<service::fix> fixes{make_fix("st-1", 1), make_fix("st-1", 2), make_fix("st-2", 3)};
-  fixes[1].quality = 0xFFFFFFFFu;  // every flag bit survives
+  fixes[1].quality = 0xFFFFFFFFu;      // every flag bit survives
   fixes[2].station = "st-\xC3\xA9-2";  // UTF-8 ids survive
   std::vector events{make_event("st-1", 0), make_event("st-1", 1), make_event("st-1", 2)};
   std::vector setups{make_setup("st-1", 1), make_setup("st-1", 2)};
@@ -70,10 +71,11 @@ TEST_F(Writer, EveryColumnRoundTrips) {
     ASSERT_EQ(got.size(), 1u);
     expect_same(got[0], f);
     // The point: x = easting, y = northing, z = height, in the configured SRID.
-    EXPECT_EQ(query_value(db.url(), "SELECT (ST_X(geom) = easting AND ST_Y(geom) = northing AND"
-                                    " ST_Z(geom) = height AND ST_SRID(geom) = " +
-                                        std::to_string(srid) + ")::text FROM fixes WHERE seq = " +
-                                        std::to_string(f.seq)),
+    EXPECT_EQ(query_value(db.url(),
+                          "SELECT (ST_X(geom) = easting AND ST_Y(geom) = northing AND"
+                          " ST_Z(geom) = height AND ST_SRID(geom) = " +
+                              std::to_string(srid) +
+                              ")::text FROM fixes WHERE seq = " + std::to_string(f.seq)),
               "true");
   }
   const auto got_events = q.events("st-1", 10);
