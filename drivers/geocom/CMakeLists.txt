@@ -1,16 +1,13 @@
 # drivers/geocom: GeoCOM codec, return codes, typed RPCs and the Asio client (part of gyrorts_drivers).
 target_sources(gyrorts_drivers PRIVATE
   codec.cpp
-  config.cpp
   errc.cpp
   rpc.cpp
-  typed_reply.cpp
   rpc_com.cpp
   rpc_tmc.cpp
   rpc_aut.cpp
   rpc_bap_mot.cpp
   rpc_vendor.cpp
-  time_mapper.cpp
   client.cpp
   geocom_instrument.cpp
 )

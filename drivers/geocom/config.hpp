@@ -1,6 +1,8 @@
 // config.hpp: how to reach a GeoCOM instrument (TCP or serial) and how long to wait for it.
 #pragma once
 
+#include "drivers/geocom/rpc.hpp"
+
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -51,6 +53,28 @@ struct config {
 // The timeout class of an RPC: positioning, fine adjust, search, PowerSearch, lock-in and the
 // measuring RPCs get their own; everything else `normal`. (Polled vendor operations are bounded
 // as a whole by `levelling` and `north_seek`, each poll by `normal`.)
-std::chrono::milliseconds timeout_for(std::uint32_t rpc, const timeouts& t);
+inline std::chrono::milliseconds timeout_for(std::uint32_t number, const timeouts& t) {
+  switch (number) {
+    case rpc::aut_make_positioning:
+    case rpc::aut_change_face:
+      return t.positioning;
+    case rpc::aut_fine_adjust:
+      return t.fine_adjust;
+    case rpc::aut_search:
+      return t.search;
+    case rpc::aut_ps_search_window:
+    case rpc::aut_ps_search_next:
+      return t.power_search;
+    case rpc::aut_lock_in:
+      return t.lock_in;
+    case rpc::tmc_get_full_meas:
+    case rpc::tmc_get_simple_mea:
+    case rpc::tmc_get_coordinate:
+    case rpc::tmc_quick_dist:
+      return t.measure;
+    default:
+      return t.normal;
+  }
+}
 
 }  // namespace gyrorts::geocom

@@ -3,6 +3,7 @@
 
 #include "drivers/instrument.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <deque>
@@ -23,15 +24,34 @@ class time_mapper {
   using clock = drivers::clock;
 
   explicit time_mapper(std::chrono::milliseconds latency, std::size_t window = 32,
-                       std::chrono::milliseconds reset_after = std::chrono::seconds(2));
+                       std::chrono::milliseconds reset_after = std::chrono::seconds(2))
+      : latency_(latency), window_(std::max<std::size_t>(window, 1)), reset_after_(reset_after) {}
 
-  clock::time_point map(std::chrono::milliseconds instrument_time, clock::time_point received);
-  clock::time_point without_instrument_time(clock::time_point received) const;
+  clock::time_point map(std::chrono::milliseconds instrument_time, clock::time_point received) {
+    if (last_instrument_ && instrument_time < *last_instrument_ - reset_after_) reset();
+    last_instrument_ = instrument_time;
+    const auto instrument = std::chrono::duration_cast<clock::duration>(instrument_time);
+    samples_.push_back(received.time_since_epoch() - instrument);
+    while (samples_.size() > window_) samples_.pop_front();
+    return clock::time_point(instrument + *offset()) - latency_;
+  }
+
+  clock::time_point without_instrument_time(clock::time_point received) const {
+    return received - latency_;
+  }
 
   // min(receipt − instrument time) over the window, if any reply was seen.
-  std::optional<clock::duration> offset() const;
+  std::optional<clock::duration> offset() const {
+    if (samples_.empty()) return std::nullopt;
+    return *std::min_element(samples_.begin(), samples_.end());
+  }
+
   std::size_t samples() const noexcept { return samples_.size(); }
-  void reset() noexcept;
+
+  void reset() noexcept {
+    samples_.clear();
+    last_instrument_.reset();
+  }
 
  private:
   std::chrono::milliseconds latency_;

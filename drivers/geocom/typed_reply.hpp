@@ -25,7 +25,12 @@ result<T> fail(boost::system::error_code ec) {
 // error (its parameters are not trusted); otherwise (ok or a warning that still carries data) at
 // least `count` parameters must follow, else client_errc::missing_params. Extra parameters, as
 // newer firmware appends, are ignored.
-result<void> check_reply(const reply& message, std::size_t count);
+inline result<void> check_reply(const reply& message, std::size_t count) {
+  if (message.rc_com != 0) return make_rc_error(message.rc_com);
+  if (rc_severity(message.rc) == severity::error) return make_rc_error(message.rc);
+  if (message.params.size() < count) return make_error_code(client_errc::missing_params);
+  return {};
+}
 
 // Instrument time stamps (ms) are longs on the wire; a decimal value is accepted and rounded.
 inline result<std::chrono::milliseconds> decode_millis(std::string_view token) {
@@ -124,6 +129,9 @@ struct rc_reply {
   int rc = 0;
   friend bool operator==(const rc_reply&, const rc_reply&) = default;
 };
-result<rc_reply> parse_rc_only(const reply& message);
+inline result<rc_reply> parse_rc_only(const reply& message) {
+  if (auto ok = check_reply(message, 0); !ok) return fail<rc_reply>(ok.error());
+  return rc_reply{message.rc};
+}
 
 }  // namespace gyrorts::geocom
