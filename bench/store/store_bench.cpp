@@ -9,13 +9,17 @@
 
 #include <pqxx/pqxx>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -57,14 +61,57 @@ std::string with_database(const std::string& url, const std::string& db) {
   return url.substr(0, slash) + "/" + db;
 }
 
+// CPU seconds (user + system) of a process, from /proc/PID/stat; of this process, from getrusage.
+double process_cpu(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream rest(text.substr(text.rfind(')') + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && rest >> field; ++i) {
+    if (i == 14) utime = std::stod(field);
+    if (i == 15) stime = std::stod(field);
+  }
+  return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+double self_cpu() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  const auto sec = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+  };
+  return sec(u.ru_utime) + sec(u.ru_stime);
+}
+
+// The backend serving the connection with this application_name in database `db`.
+int backend_pid(const std::string& url, const std::string& db, const std::string& app) {
+  pqxx::connection c(url);
+  pqxx::nontransaction tx(c);
+  const auto r = tx.exec_params(
+      "SELECT pid FROM pg_stat_activity WHERE datname = $1 AND application_name = $2", db, app);
+  return r.empty() ? 0 : r[0][0].as<int>();
+}
+
+struct rate {
+  double wall = 0;        // fixes per second of wall-clock time
+  double cpu = 0;         // fixes per CPU second of the backend plus this process
+  double server_cpu = 0;  // backend CPU seconds
+  double client_cpu = 0;  // this process's CPU seconds
+};
+
 double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
 }
 
 // Submits n fixes as fast as the queue takes them (never into the journal), then waits until all
 // are committed. Returns fixes/s and the mean cost of one submit() in ns.
-std::pair<double, double> bench_writer(const std::string& url, const fs::path& journal,
-                                       std::int64_t n) {
+struct submit_cost {
+  double median_ns = 0, p99_ns = 0, max_ns = 0;
+};
+
+std::pair<rate, submit_cost> bench_writer(const std::string& url, const std::string& db,
+                                          const fs::path& journal, std::int64_t n) {
   store::writer_options o;
   o.db_url = url;
   o.journal_dir = journal;
@@ -73,7 +120,11 @@ std::pair<double, double> bench_writer(const std::string& url, const fs::path& j
   std::vector<gyrorts::service::fix> fixes;
   fixes.reserve(static_cast<std::size_t>(n));
   for (std::int64_t i = 0; i < n; ++i) fixes.push_back(bench_fix(i));
-  double submit_s = 0;
+  std::vector<double> submit_ns;
+  submit_ns.reserve(static_cast<std::size_t>(n));
+  while (!w.stats().db_up) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const int backend = backend_pid(url, db, "gyrorts-writer");
+  const double server0 = process_cpu(backend), client0 = self_cpu();
   const auto t0 = clock_type::now();
   for (std::int64_t i = 0; i < n; ++i) {
     if (i % 1000 == 0)
@@ -81,20 +132,30 @@ std::pair<double, double> bench_writer(const std::string& url, const fs::path& j
         std::this_thread::sleep_for(std::chrono::microseconds(200));
     const auto s0 = clock_type::now();
     w.submit(std::move(fixes[static_cast<std::size_t>(i)]));
-    submit_s += seconds_since(s0);
+    submit_ns.push_back(seconds_since(s0) * 1e9);
   }
   if (!w.wait_idle(std::chrono::minutes(10))) throw std::runtime_error("writer did not finish");
   const double t = seconds_since(t0);
+  rate r;
+  r.server_cpu = process_cpu(backend) - server0;
+  r.client_cpu = self_cpu() - client0;
+  r.wall = static_cast<double>(n) / t;
+  r.cpu = static_cast<double>(n) / (r.server_cpu + r.client_cpu);
   const auto st = w.stats();
   if (st.rows_committed != static_cast<std::uint64_t>(n) || st.overflowed != 0)
     throw std::runtime_error("writer committed " + std::to_string(st.rows_committed));
-  return {static_cast<double>(n) / t, submit_s / static_cast<double>(n) * 1e9};
+  std::sort(submit_ns.begin(), submit_ns.end());
+  const auto at = [&](double q) {
+    return submit_ns[static_cast<std::size_t>(q * static_cast<double>(submit_ns.size() - 1))];
+  };
+  return {r, {at(0.5), at(0.99), submit_ns.back()}};
 }
 
 // One INSERT per fix (prepared), each in its own transaction or `per_tx` to a transaction.
-double bench_insert(const std::string& url, std::int64_t n, std::int64_t per_tx,
-                    std::int64_t offset) {
+rate bench_insert(const std::string& url, std::int64_t n, std::int64_t per_tx,
+                  std::int64_t offset) {
   pqxx::connection c(url);
+  const int backend = pqxx::nontransaction(c).exec("SELECT pg_backend_pid()")[0][0].as<int>();
   c.prepare("ins",
             "INSERT INTO fixes (station, target, setup_id, seq, measured_at, received_at, hz, v,"
             " slope, northing, easting, height, covariance, velocity, smoothed_northing,"
@@ -104,6 +165,7 @@ double bench_insert(const std::string& url, std::int64_t n, std::int64_t per_tx,
                 ", $7, $8, $9, $10, $11, $12, $13::float8[], $14::float8[], $15, $16, $17, $18,"
                 " ST_SetSRID(ST_MakePoint($11, $10, $12), 4549))"
                 " ON CONFLICT (station, seq) DO NOTHING");
+  const double server0 = process_cpu(backend), client0 = self_cpu();
   const auto t0 = clock_type::now();
   for (std::int64_t done = 0; done < n;) {
     pqxx::work tx(c);
@@ -122,7 +184,12 @@ double bench_insert(const std::string& url, std::int64_t n, std::int64_t per_tx,
     }
     tx.commit();
   }
-  return static_cast<double>(n) / seconds_since(t0);
+  rate r;
+  r.wall = static_cast<double>(n) / seconds_since(t0);
+  r.server_cpu = process_cpu(backend) - server0;
+  r.client_cpu = self_cpu() - client0;
+  r.cpu = static_cast<double>(n) / (r.server_cpu + r.client_cpu);
+  return r;
 }
 
 double bench_journal(const fs::path& journal, std::int64_t n) {
@@ -177,26 +244,33 @@ int main(int argc, char** argv) {
     const std::string dburl = with_database(url, db);
     store::apply_migrations(dburl, fs::path(GYRORTS_SOURCE_DIR) / "migrations");
 
-    const auto [writer_rate, submit_ns] = bench_writer(dburl, tmp / "journal-w", rows);
+    const auto [writer, submit] = bench_writer(dburl, db, tmp / "journal-w", rows);
     truncate_fixes(dburl);
-    const double insert_rate = bench_insert(dburl, insert_rows, 1, 0);
+    const rate insert = bench_insert(dburl, insert_rows, 1, 0);
     truncate_fixes(dburl);
-    const double insert_tx_rate = bench_insert(dburl, rows / 4, 500, 0);
+    const rate insert_tx = bench_insert(dburl, rows / 4, 500, 0);
     const double journal_rate = bench_journal(tmp / "journal-j", rows);
 
     std::printf("store ingest, %lld fixes (4 stations), one database on this machine\n",
                 static_cast<long long>(rows));
-    std::printf("  %-44s %12.0f fixes/s\n", "fix_writer (COPY -> staging -> INSERT SELECT)",
-                writer_rate);
-    std::printf("  %-44s %12.0f fixes/s  (%lld fixes)\n", "INSERT per fix, one transaction each",
-                insert_rate, static_cast<long long>(insert_rows));
-    std::printf("  %-44s %12.0f fixes/s  (%lld fixes)\n", "INSERT per fix, 500 per transaction",
-                insert_tx_rate, static_cast<long long>(rows / 4));
-    std::printf("  %-44s %12.0f fixes/s\n", "journal only (database down), fsync per batch",
-                journal_rate);
-    std::printf("  writer / INSERT each: %.1fx   writer / INSERT 500 per tx: %.1fx\n",
-                writer_rate / insert_rate, writer_rate / insert_tx_rate);
-    std::printf("  submit(): %.0f ns per fix (mean, producer thread)\n", submit_ns);
+    std::printf("  %-46s %10s %16s %10s %10s\n", "", "fixes/s", "fixes/CPU-s", "server s",
+                "client s");
+    const auto line = [](const char* what, const rate& r) {
+      std::printf("  %-46s %10.0f %16.0f %10.2f %10.2f\n", what, r.wall, r.cpu, r.server_cpu,
+                  r.client_cpu);
+    };
+    line("fix_writer (COPY -> staging -> INSERT SELECT)", writer);
+    line(("INSERT per fix, own transaction (" + std::to_string(insert_rows) + ")").c_str(), insert);
+    line(("INSERT per fix, 500 per transaction (" + std::to_string(rows / 4) + ")").c_str(),
+         insert_tx);
+    std::printf("  %-46s %10.0f\n", "journal only (database down), fsync per batch", journal_rate);
+    std::printf(
+        "  writer / INSERT own tx: %.1fx wall, %.1fx CPU;  writer / INSERT 500 per tx: "
+        "%.1fx wall, %.1fx CPU\n",
+        writer.wall / insert.wall, writer.cpu / insert.cpu, writer.wall / insert_tx.wall,
+        writer.cpu / insert_tx.cpu);
+    std::printf("  submit(): median %.0f ns, p99 %.0f ns, max %.0f us per call (producer thread)\n",
+                submit.median_ns, submit.p99_ns, submit.max_ns / 1000.0);
   } catch (const std::exception& e) {
     std::cerr << "store_bench: " << e.what() << "\n";
     status = 1;
