@@ -34,10 +34,12 @@ namespace {
 
 // Over the connection limit: a short 503 and close, without reading the request.
 asio::awaitable<void> refuse(tcp::socket socket) {
-  static constexpr std::string_view reply =
+  static const std::string body =
+      R"({"error":{"code":"busy","message":"too many connections, try again later"}})";
+  static const std::string reply =
       "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n"
-      "Connection: close\r\nRetry-After: 1\r\nContent-Length: 74\r\n\r\n"
-      "{\"error\":{\"code\":\"busy\",\"message\":\"too many connections, try again later\"}}";
+      "Connection: close\r\nRetry-After: 1\r\nContent-Length: " +
+      std::to_string(body.size()) + "\r\n\r\n" + body;
   asio::steady_timer timer(co_await asio::this_coro::executor, std::chrono::seconds(2));
   timer.async_wait([&socket](boost::system::error_code ec) {
     if (!ec) socket.close(ec);

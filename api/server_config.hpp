@@ -32,9 +32,12 @@ struct server_config {
   std::chrono::milliseconds handler_timeout{30000};  // for the service to answer one request
   std::chrono::milliseconds stream_write_timeout{10000};  // one WebSocket frame to a client
   std::chrono::milliseconds stream_idle_timeout{60000};   // WebSocket ping/pong liveness
-  std::size_t stream_replay_limit = 100000;               // fixes replayed per station for `since`
-  std::size_t max_track_limit = 100000;                   // largest `limit` of GET /tracks
-  std::size_t max_event_limit = 10000;  // largest `limit` of GET /stations/{id}/events
+  // SO_SNDBUF of a stream connection, bytes; 0: the system's (auto-tuned, up to megabytes). A
+  // small buffer bounds kernel memory per client and makes a stalled client show sooner.
+  std::size_t stream_send_buffer = 0;
+  std::size_t stream_replay_limit = 100000;  // fixes replayed per station for `since`
+  std::size_t max_track_limit = 100000;      // largest `limit` of GET /tracks
+  std::size_t max_event_limit = 10000;       // largest `limit` of GET /stations/{id}/events
   std::vector<token_config> tokens;
   bool allow_anonymous_reads = false;
   std::string dashboard_dir = "api/dashboard";  // served at /; empty: no static files

@@ -76,6 +76,11 @@ asio::awaitable<void> connection::serve_stream(http_request req, const request_t
 
   phase_ = phase::streaming;
   stream_.expires_never();
+  if (cfg.stream_send_buffer > 0) {
+    boost::system::error_code ignored;
+    stream_.socket().set_option(
+        asio::socket_base::send_buffer_size(static_cast<int>(cfg.stream_send_buffer)), ignored);
+  }
   ws_.emplace(std::move(stream_));
   websocket::stream_base::timeout timeouts{};
   timeouts.handshake_timeout = cfg.request_timeout;

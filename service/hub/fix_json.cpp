@@ -98,6 +98,8 @@ std::optional<clock::time_point> parse_utc(std::string_view text) {
   }
   if (pos != text.size()) return std::nullopt;
   if (*h > 23 || *mi > 59 || *s > 60) return std::nullopt;
+  // system_clock counts nanoseconds in 64 bits: keep well inside its range (1678..2262).
+  if (*y < 1900 || *y > 2200) return std::nullopt;
   const std::chrono::year_month_day ymd{std::chrono::year{*y},
                                         std::chrono::month{static_cast<unsigned>(*mo)},
                                         std::chrono::day{static_cast<unsigned>(*d)}};

@@ -15,7 +15,8 @@ namespace gyrorts::service {
 
 // ISO 8601 UTC with microseconds: "2024-05-01T08:30:00.123456Z".
 std::string format_utc(clock::time_point t);
-// Accepts "YYYY-MM-DDTHH:MM:SS[.ffffff](Z|+HH:MM|-HH:MM)"; nullopt when malformed or out of range.
+// Accepts "YYYY-MM-DDTHH:MM:SS[.fffffffff](Z|+HH:MM|-HH:MM)", years 1900..2200; nullopt when
+// malformed or out of range.
 std::optional<clock::time_point> parse_utc(std::string_view text);
 
 // Quality flag names of a bit set ("rc_warning", "kalman_rejected", "predicted", "stale_setup").

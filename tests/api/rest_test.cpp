@@ -1,0 +1,163 @@
+// rest_test.cpp: every REST endpoint against the real server, and each of its error statuses.
+#include "service/hub/fix_json.hpp"
+#include "tests/api/test_harness.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace gyrorts::api::testing {
+namespace {
+
+namespace http = boost::beast::http;
+using http::verb;
+
+class rest : public ::testing::Test {
+ protected:
+  running_server server;
+  http_reply get(const std::string& target, const std::string& token = viewer_token) {
+    return http_call(server.port(), verb::get, "/api/v1" + target, token);
+  }
+  http_reply send(verb method, const std::string& target, const std::string& body,
+                  const std::string& token = operator_token) {
+    return http_call(server.port(), method, "/api/v1" + target, token, body);
+  }
+  http_reply command(const std::string& station, const nlohmann::json& body) {
+    return send(verb::post, "/stations/" + station + "/commands", body.dump());
+  }
+};
+
+TEST_F(rest, health_reports_database_and_station_states_without_a_token) {
+  auto r = get("/health", "");
+  ASSERT_EQ(r.status, 200u);
+  auto j = r.json();
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["database"]["up"], true);
+  EXPECT_EQ(j["stations"],
+            nlohmann::json::parse(R"([{"id":"s1","state":"idle"},{"id":"s2","state":"idle"}])"));
+  server.backend().set_database_up(false);
+  server.backend().set_state("s2", "tracking");
+  j = get("/health").json();
+  EXPECT_EQ(j["status"], "degraded");
+  EXPECT_EQ(j["database"]["up"], false);
+  EXPECT_EQ(j["database"]["queue_depth"], 3);
+  EXPECT_EQ(j["stations"][1]["state"], "tracking");
+}
+
+TEST_F(rest, stations_and_one_station) {
+  server.backend().record(memory_backend::make_fix("s1", "t1", 4));
+  auto list = get("/stations");
+  ASSERT_EQ(list.status, 200u);
+  ASSERT_EQ(list.json()["stations"].size(), 2u);
+  auto r = get("/stations/s1");
+  ASSERT_EQ(r.status, 200u);
+  const auto j = r.json();
+  EXPECT_EQ(j["id"], "s1");
+  EXPECT_EQ(j["state"], "idle");
+  EXPECT_EQ(j["instrument"]["name"], "TS60-GYRO");
+  EXPECT_EQ(j["setup"]["id"], 7);
+  EXPECT_DOUBLE_EQ(j["setup"]["sigma"]["northing"].get<double>(), std::sqrt(4e-6));
+  EXPECT_DOUBLE_EQ(j["setup"]["sigma"]["omega_arcsec"].get<double>(),
+                   std::sqrt(1e-8) * 180.0 / std::acos(-1.0) * 3600.0);
+  EXPECT_EQ(j["last_fix"], service::fix_to_json(memory_backend::make_fix("s1", "t1", 4)));
+  EXPECT_TRUE(get("/stations/s2").json()["instrument"].is_null());
+  auto missing = get("/stations/nope");
+  EXPECT_EQ(missing.status, 404u);
+  EXPECT_EQ(missing.error_code(), "unknown_station");
+}
+
+TEST_F(rest, commands_move_the_state_or_are_refused_naming_it) {
+  auto r = command("s1", {{"command", "level"}});
+  ASSERT_EQ(r.status, 200u) << r.body;
+  EXPECT_EQ(r.json()["state"], "levelling");
+  EXPECT_EQ(server.backend().last_command().role, "operator");
+  EXPECT_EQ(server.backend().last_command().actor, "olga");
+
+  r = command("s1", {{"command", "track"}});
+  EXPECT_EQ(r.status, 409u);
+  EXPECT_EQ(r.error_code(), "invalid_in_state");
+  EXPECT_NE(r.json()["error"]["message"].get<std::string>().find("levelling"), std::string::npos);
+  EXPECT_EQ(server.backend().state_of("s1"), "levelling");  // refused: nothing changed
+
+  EXPECT_EQ(command("nope", {{"command", "level"}}).status, 404u);
+  EXPECT_EQ(send(verb::post, "/stations/s1/commands", "{not json").status, 400u);
+  EXPECT_EQ(send(verb::post, "/stations/s1/commands", "[1,2]").status, 400u);
+  EXPECT_EQ(command("s1", {{"cmd", "level"}}).status, 400u);
+  EXPECT_EQ(command("s1", {{"command", 12}}).status, 400u);
+  EXPECT_EQ(command("s1", {{"command", "fly"}}).status, 422u);
+  EXPECT_EQ(command("s1", {{"command", "search_target"}}).status, 422u);
+  EXPECT_EQ(command("s1", {{"command", "search_target"}, {"target", 5}}).status, 400u);
+  server.backend().set_state("s1", "set_up");
+  auto unknown = command("s1", {{"command", "search_target"}, {"target", "t9"}});
+  EXPECT_EQ(unknown.status, 404u);
+  EXPECT_EQ(unknown.error_code(), "unknown_target");
+  r = command("s1", {{"command", "search_target"}, {"target", "t2"}});
+  EXPECT_EQ(r.json()["state"], "searching_target");
+  EXPECT_EQ(server.backend().last_command().target, "t2");
+  EXPECT_EQ(command("s1", {{"command", "auto"}}).json()["state"], "searching_target");
+  EXPECT_TRUE(get("/stations/s1").json()["automatic"].get<bool>());
+}
+
+TEST_F(rest, events_with_limits) {
+  command("s1", {{"command", "level"}});
+  command("s1", {{"command", "orient"}});
+  auto r = get("/stations/s1/events");
+  ASSERT_EQ(r.status, 200u);
+  auto events = r.json()["events"];
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[1]["state"], "orienting");
+  EXPECT_EQ(events[1]["from"], "levelling");
+  EXPECT_EQ(events[1]["role"], "operator");
+  EXPECT_EQ(get("/stations/s1/events?limit=1").json()["events"][0]["state"], "orienting");
+  EXPECT_EQ(get("/stations/s1/events?limit=0").status, 422u);
+  EXPECT_EQ(get("/stations/s1/events?limit=1000000").status, 422u);
+  EXPECT_EQ(get("/stations/s1/events?limit=abc").status, 400u);
+  EXPECT_EQ(get("/stations/zz/events").status, 404u);
+  server.backend().set_database_up(false);
+  auto down = get("/stations/s1/events");
+  EXPECT_EQ(down.status, 503u);
+  EXPECT_EQ(down.error_code(), "db_unavailable");
+}
+
+TEST_F(rest, control_points_and_targets_are_read_and_replaced_with_validation) {
+  EXPECT_EQ(get("/control_points").json()["control_points"][0]["id"], "cp1");
+  const nlohmann::json points = nlohmann::json::parse(
+      R"([{"id":"cp2","northing":4000200.5,"easting":500010.25,"height":-418.0}])");
+  auto r = send(verb::put, "/control_points", points.dump());
+  ASSERT_EQ(r.status, 200u) << r.body;
+  EXPECT_EQ(get("/control_points").json()["control_points"], points);
+  EXPECT_EQ(
+      send(verb::put, "/control_points", nlohmann::json{{"control_points", points}}.dump()).status,
+      200u);
+  EXPECT_EQ(send(verb::put, "/control_points", "[{").status, 400u);
+  EXPECT_EQ(send(verb::put, "/control_points", R"({"points":[]})").status, 400u);
+  EXPECT_EQ(
+      send(verb::put, "/control_points", R"([{"id":"a","northing":"1","easting":2,"height":3}])")
+          .status,
+      400u);
+  EXPECT_EQ(
+      send(verb::put, "/control_points", R"([{"id":"a","northing":1e300,"easting":2,"height":3}])")
+          .status,
+      422u);
+  EXPECT_EQ(send(verb::put, "/control_points", points.dump(), viewer_token).status, 403u);
+  EXPECT_EQ(get("/control_points").json()["control_points"], points);  // refusals changed nothing
+
+  EXPECT_EQ(get("/targets").json()["targets"].size(), 2u);
+  r = send(verb::put, "/targets", R"([{"id":"t1"},{"id":"t3","prism_constant":0.0}])");
+  ASSERT_EQ(r.status, 200u);
+  EXPECT_EQ(get("/targets").json()["targets"][1]["id"], "t3");
+  EXPECT_EQ(send(verb::put, "/targets", R"([{"id":""}])").status, 422u);
+  EXPECT_EQ(send(verb::put, "/targets", R"("t1")").status, 400u);
+}
+
+TEST_F(rest, setups_all_and_per_station) {
+  auto r = get("/setups");
+  ASSERT_EQ(r.status, 200u);
+  EXPECT_EQ(r.json()["setups"].size(), 1u);
+  EXPECT_EQ(get("/setups?station=s1").json()["setups"][0]["method"], "backsight");
+  EXPECT_TRUE(get("/setups?station=s2").json()["setups"].empty());
+  EXPECT_EQ(get("/setups?station=zz").status, 404u);
+}
+
+}  // namespace
+}  // namespace gyrorts::api::testing
