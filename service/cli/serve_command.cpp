@@ -189,6 +189,12 @@ int serve_command(std::span<char* const> args) {
   sinks.on_event = [&](const service::station_event& e) {
     hub.publish(e);
     writer.submit(e);
+    // One log line per state change and fault: what an operator reads when something is wrong.
+    if (e.type != service::station_event::kind::command)
+      std::clog << "gyrorts " << e.station << ": "
+                << (e.type == service::station_event::kind::fault ? "fault in " + e.state
+                                                                  : e.from_state + " -> " + e.state)
+                << " (" << e.reason << ")\n";
   };
   sinks.on_setup = [&](const service::setup_record& s) {
     writer.submit(s);
@@ -198,8 +204,8 @@ int serve_command(std::span<char* const> args) {
   };
   service::node_manager nodes(
       io.get_executor(), config,
-      [&](const service::station_config& s) -> std::unique_ptr<drivers::instrument> {
-        return service::make_geocom_instrument(io.get_executor(), s);
+      [](asio::any_io_executor strand, const service::station_config& s) {
+        return service::make_geocom_instrument(std::move(strand), s);
       },
       sinks);
 

@@ -2,6 +2,7 @@
 #include "service/station/node_manager.hpp"
 
 #include <boost/asio/co_spawn.hpp>
+#include <boost/asio/strand.hpp>
 #include <boost/asio/use_awaitable.hpp>
 
 namespace gyrorts::service {
@@ -19,9 +20,11 @@ node_manager::node_manager(asio::any_io_executor executor, service_config config
     station_sinks ss{sinks_.on_fix, sinks_.on_event, sinks_.on_setup};
     const std::int64_t next_seq = (sinks_.last_seq ? sinks_.last_seq(sc.id) : 0) + 1;
     const std::int64_t next_setup = (sinks_.last_setup_id ? sinks_.last_setup_id(sc.id) : 0) + 1;
-    stations_.push_back(std::make_shared<station>(executor_, sc, site_model::make(config_.site, sc),
-                                                  items_, make_instrument_(sc), ss, next_seq,
-                                                  next_setup));
+    auto strand = asio::make_strand(executor_);
+    auto instrument = make_instrument_(strand, sc);
+    stations_.push_back(std::make_shared<station>(std::move(strand), sc,
+                                                  site_model::make(config_.site, sc), items_,
+                                                  std::move(instrument), ss, next_seq, next_setup));
   }
 }
 

@@ -16,8 +16,9 @@
 
 namespace gyrorts::service {
 
-using instrument_factory =
-    std::function<std::unique_ptr<drivers::instrument>(const station_config&)>;
+// Makes a station's instrument; its I/O runs on the given executor (the station's strand).
+using instrument_factory = std::function<std::unique_ptr<drivers::instrument>(
+    boost::asio::any_io_executor, const station_config&)>;
 
 // Where the stations' results go besides the hub (the store); every call must not block.
 struct result_sinks {

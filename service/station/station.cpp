@@ -46,11 +46,11 @@ site_model site_model::make(const site_config& site, const station_config& stati
   return m;
 }
 
-station::station(asio::any_io_executor executor, station_config config, site_model site,
+station::station(strand_type strand, station_config config, site_model site,
                  std::shared_ptr<const catalogue> items,
                  std::unique_ptr<drivers::instrument> instrument, station_sinks sinks,
                  std::int64_t next_seq, std::int64_t next_setup_id)
-    : strand_(asio::make_strand(executor)),
+    : strand_(std::move(strand)),
       config_(std::move(config)),
       site_(std::move(site)),
       instrument_(std::move(instrument)),

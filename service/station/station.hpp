@@ -63,7 +63,9 @@ struct station_view_data {
 
 class station : public std::enable_shared_from_this<station> {
  public:
-  station(boost::asio::any_io_executor executor, station_config config, site_model site,
+  using strand_type = boost::asio::strand<boost::asio::any_io_executor>;
+  // The instrument must run on `strand` too (its I/O is driven from the station's jobs).
+  station(strand_type strand, station_config config, site_model site,
           std::shared_ptr<const catalogue> items, std::unique_ptr<drivers::instrument> instrument,
           station_sinks sinks, std::int64_t next_seq, std::int64_t next_setup_id);
 
@@ -82,7 +84,6 @@ class station : public std::enable_shared_from_this<station> {
   station_view_data view() const;
 
  private:
-  using strand_type = boost::asio::strand<boost::asio::any_io_executor>;
   using awaitable = boost::asio::awaitable<void>;
 
   // Core (station.cpp).
@@ -118,9 +119,9 @@ class station : public std::enable_shared_from_this<station> {
   awaitable search_target_job(std::uint64_t generation);
   awaitable track_job(std::uint64_t generation);
   awaitable wait_for(std::chrono::steady_clock::duration d);
-  boost::asio::awaitable<drivers::result<drivers::measurement>> search_and_measure(double hz,
-                                                                                   double v,
-                                                                                   double window);
+  boost::asio::awaitable<drivers::result<drivers::measurement>> search_and_measure(
+      double hz, double v, double window,
+      std::optional<std::pair<double, double>> range = std::nullopt);
   double expected_height(const target_config& target) const;
   void publish_fix(const drivers::measurement& m, const target_config& target,
                    const geo::polar_fix& pf);

@@ -226,6 +226,10 @@ void station::finish_setup(const geo::station_setup& setup, std::string method,
                            std::string residuals, double sigma0, std::string quality) {
   setup_ = setup;
   control_point_failures_ = 0;
+  // The next set-up (after a support advance) starts from this station, not the configured guess.
+  config_.approx_northing = setup.station.northing;
+  config_.approx_easting = setup.station.easting;
+  config_.approx_height = setup.station.height;
   // Set-up ids: increasing per station across restarts (milliseconds of the set-up epoch).
   const auto now_ms =
       std::chrono::duration_cast<std::chrono::milliseconds>(clock::now().time_since_epoch())

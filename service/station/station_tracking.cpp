@@ -32,15 +32,17 @@ bool is_lost_prism(const boost::system::error_code& ec) {
 
 }  // namespace
 
-asio::awaitable<drivers::result<drivers::measurement>> station::search_and_measure(double hz,
-                                                                                   double v,
-                                                                                   double window) {
+asio::awaitable<drivers::result<drivers::measurement>> station::search_and_measure(
+    double hz, double v, double window, std::optional<std::pair<double, double>> range) {
   auto pointed = co_await instrument_->point_at(hz, v);
   if (!pointed) co_return pointed.error();
   const drivers::search_window w{0.5 * window, 0.5 * window};
-  auto searched = co_await instrument_->search(w);
+  // A wide window with a distance band is swept by PowerSearch, a small one by the ATR search.
+  auto searched = range ? co_await instrument_->power_search(w, range->first, range->second)
+                        : co_await instrument_->search(w);
   if (!searched) co_return searched.error();
-  auto adjusted = co_await instrument_->fine_adjust(w);
+  const double fine = std::min(0.5 * window, geo::deg_to_rad(0.5));
+  auto adjusted = co_await instrument_->fine_adjust({fine, fine});
   if (!adjusted) co_return adjusted.error();
   co_return co_await instrument_->measure();
 }
@@ -66,6 +68,7 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   struct attempt {
     double hz, v, window;
     const char* what;
+    std::optional<std::pair<double, double>> range;
   };
   std::vector<attempt> attempts;
   const bool reacquire = reacquiring_;
@@ -73,13 +76,14 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   if (auto it = filters_.find(id); reacquire && it != filters_.end() && it->second.initialised()) {
     const auto p = it->second.predicted_direction(setup, seconds_since_epoch(clock::now()),
                                                   target->reflector_height, site_.reduction);
-    attempts.push_back({p.hz, p.v, geo::deg_to_rad(config_.reacquire_window_deg), "prediction"});
+    attempts.push_back(
+        {p.hz, p.v, geo::deg_to_rad(config_.reacquire_window_deg), "prediction", std::nullopt});
   }
   const auto expected =
       expect_sight(setup.station, config_.instrument_height, target_expected_position(*target),
                    target->reflector_height, setup.omega);
-  attempts.push_back(
-      {expected.hz, expected.v, geo::deg_to_rad(config_.search_window_deg), "configured window"});
+  attempts.push_back({expected.hz, expected.v, geo::deg_to_rad(config_.search_window_deg),
+                      "configured window", std::nullopt});
   // Last, the whole corridor as seen from the station.
   const auto& r = target->region;
   const auto a = expect_sight(setup.station, config_.instrument_height,
@@ -90,13 +94,16 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
                               target->reflector_height, setup.omega);
   const double half_span = 0.5 * std::abs(geo::angle_difference(a.hz, b.hz));
   const double mid = geo::normalize_2pi(b.hz + 0.5 * geo::angle_difference(a.hz, b.hz));
-  attempts.push_back(
-      {mid, expected.v, 2.0 * half_span + geo::deg_to_rad(config_.search_window_deg), "corridor"});
+  const double near =
+      std::max(0.0, std::min(a.horizontal, b.horizontal) - r.half_width - config_.approx_tolerance);
+  const double far = std::max(a.horizontal, b.horizontal) + r.half_width + config_.approx_tolerance;
+  attempts.push_back({mid, expected.v, 2.0 * half_span + geo::deg_to_rad(config_.search_window_deg),
+                      "corridor", std::pair{near, far}});
 
   std::string last_reason = "nothing found";
   for (std::size_t i = 0; i < attempts.size(); ++i) {
     const auto& at = attempts[i];
-    auto m = co_await search_and_measure(at.hz, at.v, at.window);
+    auto m = co_await search_and_measure(at.hz, at.v, at.window, at.range);
     if (!current(g)) co_return;
     if (!m) {
       if (is_link_error(m.error())) {
@@ -236,8 +243,7 @@ void station::publish_fix(const drivers::measurement& m, const target_config& ta
     it = filters_.emplace(target.id, geo::cv_kalman(params)).first;
   }
   const auto update =
-      it->second.update(seconds_since_epoch(m.measured_at), pf.position,
-                                        pf.observation_covariance);
+      it->second.update(seconds_since_epoch(m.measured_at), pf.position, pf.observation_covariance);
   // The filter's R is this sight's own covariance: the set-up's error is common to every fix of a
   // set-up and would only loosen the gate.
   if (!update.accepted) f.quality |= quality_kalman_rejected;

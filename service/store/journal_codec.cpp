@@ -3,6 +3,7 @@
 
 #include "service/store/crc32.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <cstring>
@@ -27,8 +28,9 @@ void put_f64(std::string& out, double v) {
   put_u64(out, std::bit_cast<std::uint64_t>(v));
 }
 void put_str(std::string& out, const std::string& s) {
-  put_u32(out, static_cast<std::uint32_t>(s.size()));
-  out.append(s);
+  const std::size_t n = std::min(s.size(), max_journal_string);
+  put_u32(out, static_cast<std::uint32_t>(n));
+  out.append(s, 0, n);
 }
 void put_time(std::string& out, time_point t) {
   put_i64(out, std::chrono::duration_cast<nanoseconds>(t.time_since_epoch()).count());

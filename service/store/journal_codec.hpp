@@ -24,6 +24,9 @@ inline constexpr std::size_t journal_header_size = 16;
 // (1 fix, 2 event, 3 set-up) and the payload. A body longer than this is corrupt.
 inline constexpr std::size_t record_prefix_size = 8;
 inline constexpr std::uint32_t max_record_body = 1u << 20;
+// Each string is cut to this many bytes in the journal, so that a record (at most five strings)
+// always fits in max_record_body and is never mistaken for a corrupt one.
+inline constexpr std::size_t max_journal_string = 192u << 10;
 
 enum class record_type : std::uint8_t { fix = 1, event = 2, setup = 3 };
 
