@@ -90,6 +90,19 @@ TEST(JournalCodec, EveryTruncationAndEveryFlippedByteIsRejected) {
   }
 }
 
+TEST(JournalCodec, HugeStringsAreCutSoTheRecordStaysReadable) {
+  auto e = make_event("st-1", 1);
+  e.reason.assign(5u << 20, 'x');  // a 5 MiB reason (a runaway instrument reply)
+  e.from_state = e.state = e.role = e.reason;
+  std::string bytes;
+  service::store::encode_record(e, bytes);
+  const auto rec = service::store::decode_record(bytes);
+  ASSERT_TRUE(rec);
+  const auto& back = std::get<service::station_event>(rec->entry);
+  EXPECT_EQ(back.reason, std::string(service::store::max_journal_string, 'x'));
+  EXPECT_EQ(back.station, "st-1");
+}
+
 TEST(Journal, AppendsAreReadBackInOrderAfterReopen) {
   temp_dir dir;
   std::vector<service::fix> fixes;
