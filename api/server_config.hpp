@@ -24,7 +24,7 @@ struct token_config {
 struct server_config {
   std::string address = "127.0.0.1";
   std::uint16_t port = 8080;  // 0: an ephemeral port (tests), see server::local_endpoint()
-  std::size_t max_connections = 256;
+  std::size_t max_connections = 512;
   std::size_t max_header_bytes = 16 * 1024;
   std::size_t max_body_bytes = 1024 * 1024;
   std::chrono::milliseconds request_timeout{10000};  // to receive one whole request / send a reply
