@@ -11,3 +11,14 @@ gyrorts_add_test(sim_unit_tests LABEL unit
     engine_atr_test.cpp
     control_test.cpp
   LIBS gyrorts_sim)
+
+# Drives the real executable (found through GYRORTS_SIM_PATH) with the project's GeoCOM client.
+gyrorts_add_test(sim_integration_tests LABEL integration TIMEOUT 600
+  SOURCES
+    sim_client_test.cpp
+    sim_fault_test.cpp
+    sim_protocol_test.cpp
+  LIBS gyrorts_sim gyrorts_drivers)
+target_compile_definitions(sim_integration_tests PRIVATE
+  GYRORTS_SIM_PATH="$<TARGET_FILE:gyrorts-sim>")
+add_dependencies(sim_integration_tests gyrorts-sim)
