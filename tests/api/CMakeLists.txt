@@ -8,6 +8,7 @@ target_compile_definitions(gyrorts_api_test_support PRIVATE
 gyrorts_add_test(api_tests LABEL unit
   SOURCES
     api_unit_test.cpp
+    auth_test.cpp
     hub_test.cpp
     limits_test.cpp
     openapi_test.cpp
