@@ -1,6 +1,5 @@
 # service/store: PostgreSQL + PostGIS persistence (writer, journal, migrations, queries).
 target_sources(gyrorts_service PRIVATE
-  crc32.cpp
   db_sink.cpp
   fix_writer.cpp
   journal.cpp

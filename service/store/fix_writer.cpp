@@ -39,8 +39,9 @@ fix_writer::fix_writer(writer_options options)
     : opt_(checked(std::move(options))),
       journal_(opt_.journal_dir, opt_.journal_segment_bytes),
       ceiling_(opt_.journal_dir / "seq-ceiling", opt_.seq_reserve) {
-  const std::size_t initial = std::min(opt_.queue_capacity, opt_.batch_rows * 4);
-  queue_.fixes.reserve(initial);
+  // Both halves of the double buffer hold a full queue without reallocating: push_back is O(1)
+  // (untouched pages of the reservation cost no memory).
+  queue_.fixes.reserve(opt_.queue_capacity);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -213,6 +214,7 @@ bool fix_writer::replay_journal() {
 
 void fix_writer::run() {
   batch b;
+  b.fixes.reserve(opt_.queue_capacity);
   bool replayed_once = false;
   for (;;) {
     bool stop_now = false;

@@ -1,9 +1,8 @@
-// journal_codec.cpp: encoding and bounds-checked decoding of journal records.
+// journal_codec.cpp: CRC-32, encoding and bounds-checked decoding of journal records.
 #include "service/store/journal_codec.hpp"
 
-#include "service/store/crc32.hpp"
-
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cstring>
@@ -11,6 +10,18 @@
 namespace gyrorts::service::store {
 
 namespace {
+
+constexpr std::array<std::uint32_t, 256> make_crc_table() {
+  std::array<std::uint32_t, 256> table{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    table[i] = c;
+  }
+  return table;
+}
+
+constexpr auto crc_table = make_crc_table();
 
 using std::chrono::nanoseconds;
 using time_point = std::chrono::system_clock::time_point;
@@ -169,6 +180,15 @@ std::optional<journal_entry> decode_setup(reader& r) {
 }
 
 }  // namespace
+
+std::uint32_t crc32(std::string_view bytes, std::uint32_t seed) {
+  std::uint32_t c = seed ^ 0xFFFFFFFFu;
+  for (const char ch : bytes) {
+    const auto b = static_cast<std::uint8_t>(ch);
+    c = crc_table[(c ^ b) & 0xFFu] ^ (c >> 8);
+  }
+  return c ^ 0xFFFFFFFFu;
+}
 
 std::string journal_header() {
   std::string h(journal_magic);

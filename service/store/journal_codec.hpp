@@ -28,6 +28,10 @@ inline constexpr std::uint32_t max_record_body = 1u << 20;
 // always fits in max_record_body and is never mistaken for a corrupt one.
 inline constexpr std::size_t max_journal_string = 192u << 10;
 
+// CRC-32 of the records: IEEE 802.3 / zlib / PNG (reflected polynomial 0xEDB88320, init and final
+// XOR 0xFFFFFFFF); crc32("123456789") == 0xCBF43926. `seed` continues a previous value.
+std::uint32_t crc32(std::string_view bytes, std::uint32_t seed = 0);
+
 enum class record_type : std::uint8_t { fix = 1, event = 2, setup = 3 };
 
 using journal_entry = std::variant<service::fix, service::station_event, service::setup_record>;

@@ -2,25 +2,14 @@
 // in schema_migrations with its SHA-256; refuses an applied migration that was edited since.
 #pragma once
 
+#include "service/store/store_error.hpp"
+
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace gyrorts::service::store {
-
-// A migration problem: a bad file name, two files with one number, an edited applied migration, or
-// SQL that fails. `file()` names the file concerned (empty when none).
-class migration_error : public std::runtime_error {
- public:
-  migration_error(std::string file, const std::string& message)
-      : std::runtime_error(message), file_(std::move(file)) {}
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
 
 struct migration_file {
   int version = 0;       // NNNN

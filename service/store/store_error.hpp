@@ -1,7 +1,8 @@
-// store_error.hpp: the store's error for "the database cannot answer now" (no pqxx needed).
+// store_error.hpp: the store's error types (no pqxx needed to catch them).
 #pragma once
 
 #include <stdexcept>
+#include <string>
 
 namespace gyrorts::service::store {
 
@@ -10,6 +11,18 @@ namespace gyrorts::service::store {
 class db_unavailable : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// A migration problem: a bad file name, two files with one number, an edited applied migration, or
+// SQL that fails. `file()` names the file concerned (empty when none).
+class migration_error : public std::runtime_error {
+ public:
+  migration_error(std::string file, const std::string& message)
+      : std::runtime_error(message), file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
 };
 
 }  // namespace gyrorts::service::store

@@ -1,7 +1,6 @@
 // journal_test.cpp: CRC-32, the record codec, torn tails, segments, rotation and the directory
 // lock.
 #include "service/store/journal.hpp"
-#include "service/store/crc32.hpp"
 #include "service/store/journal_codec.hpp"
 #include "tests/store/record_equality.hpp"
 #include "tests/store/test_support.hpp"
