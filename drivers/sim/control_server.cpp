@@ -63,6 +63,16 @@ asio::awaitable<void> control_server::session(tcp::socket socket) {
     stream.expires_after(std::chrono::seconds(30));
     co_await http::async_read(stream, buffer, parser,
                               asio::redirect_error(asio::use_awaitable, ec));
+    if (ec == http::error::body_limit) {
+      http::response<http::string_body> too_big{http::status::payload_too_large, 11};
+      too_big.set(http::field::content_type, "application/json");
+      too_big.body() = R"({"error":"the body is larger than 1 MiB","key":"/"})"
+                       "\n";
+      too_big.keep_alive(false);
+      too_big.prepare_payload();
+      co_await http::async_write(stream, too_big, asio::redirect_error(asio::use_awaitable, ec));
+      break;
+    }
     if (ec) break;
     const auto& request = parser.get();
     const auto answer = route_control(sim_, std::string(request.method_string()),

@@ -274,9 +274,10 @@ engine_output instrument_engine::on_set_target_type(const geocom::request& r, si
 engine_output instrument_engine::on_set_prism_type(const geocom::request& r, sim_time now) {
   const auto v = args(r).integer(0);
   if (!v || *v < 0 || *v > 12) return reply_rc(rc_ivparam, now);
-  // Leica's constants relative to its round prism, metres; user types keep the current value.
+  // Leica's constants relative to its round prism, metres; -1: keep the current value (user
+  // types, and those whose constant the simulator does not know).
   static constexpr std::array<double, 13> constants = {
-      0.0, 0.0175, 0.0344, 0.0231, -1.0, -1.0, -1.0, 0.030, 0.0, -1.0, 0.0344, 0.0, 0.0};
+      0.0, 0.0175, 0.0344, 0.0231, -1.0, -1.0, -1.0, 0.030, 0.0, -1.0, -1.0, -1.0, -1.0};
   settings_.prism_type = *v;
   const double c = constants[static_cast<std::size_t>(*v)];
   if (c != -1.0) settings_.prism_corr = c;

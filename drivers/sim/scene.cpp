@@ -119,7 +119,7 @@ rts_params read_rts(const field_reader& r) {
 
 atr_params read_atr(const field_reader& r) {
   atr_params a;
-  a.fov = degrees(r, "fov_deg", 0.5, 0.0, 45.0);
+  a.fov = degrees(r, "fov_deg", 0.25, 0.0, 45.0);
   a.success_probability = r.number("success_probability", 1.0, 0.0, 1.0);
   a.false_multiple_probability = r.number("false_multiple_probability", 0.0, 0.0, 1.0);
   a.search_duration = r.number("search_s", 2.0, 0.0, 600.0);
