@@ -7,6 +7,7 @@
 
 #include <boost/asio/awaitable.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/http/message.hpp>
@@ -56,6 +57,8 @@ class connection : public std::enable_shared_from_this<connection> {
   boost::asio::awaitable<bool> replay(std::int64_t since, const std::vector<std::string>& ids,
                                       std::map<std::string, std::int64_t>& replayed);
   boost::asio::awaitable<bool> write_frame(const std::string& text);
+  boost::asio::awaitable<void> close_stream(const boost::beast::websocket::close_reason& reason);
+  boost::asio::steady_timer watchdog(const boost::asio::any_io_executor& ex);
   boost::asio::awaitable<void> read_loop();
 
   std::shared_ptr<server_state> state_;

@@ -135,8 +135,7 @@ asio::awaitable<void> connection::serve_stream(http_request req, const request_t
     } else {
       reason = {websocket::close_code::going_away, "server shutting down"};
     }
-    auto [cec] = co_await ws_->async_close(reason, as_tuple(use_awaitable));
-    (void)cec;
+    co_await close_stream(reason);
   }
   state_->log("stream closed for " + who.name);
 }
@@ -154,8 +153,7 @@ asio::awaitable<bool> connection::replay(std::int64_t since, const std::vector<s
       if (!fixes) {
         websocket::close_reason reason{websocket::close_code::internal_error,
                                        "replay failed: " + fixes.error().message.substr(0, 80)};
-        auto [cec] = co_await ws_->async_close(reason, as_tuple(use_awaitable));
-        (void)cec;
+        co_await close_stream(reason);
         co_return false;
       }
       std::int64_t scanned = since;
@@ -182,22 +180,34 @@ asio::awaitable<bool> connection::replay(std::int64_t since, const std::vector<s
   co_return true;
 }
 
-// One message, with a watchdog: a client that takes longer than the write timeout is cut off.
-asio::awaitable<bool> connection::write_frame(const std::string& text) {
-  asio::steady_timer watchdog(co_await asio::this_coro::executor,
-                              state_->config.stream_write_timeout);
-  watchdog.async_wait([weak = weak_from_this()](boost::system::error_code ec) {
+// A timer that closes the socket unless cancelled within the write timeout: a client that does
+// not take a message (or the close handshake) in time is cut off.
+asio::steady_timer connection::watchdog(const asio::any_io_executor& ex) {
+  asio::steady_timer timer(ex, state_->config.stream_write_timeout);
+  timer.async_wait([weak = weak_from_this()](boost::system::error_code ec) {
     const auto self = weak.lock();
     if (ec || !self || !self->ws_) return;
     self->state_->log("stream write timed out: closing the connection");
     boost::system::error_code ignored;
     beast::get_lowest_layer(*self->ws_).socket().close(ignored);
   });
+  return timer;
+}
+
+asio::awaitable<bool> connection::write_frame(const std::string& text) {
+  auto timer = watchdog(co_await asio::this_coro::executor);
   auto [ec, n] = co_await ws_->async_write(asio::buffer(text), as_tuple(use_awaitable));
-  watchdog.cancel();
+  timer.cancel();
   if (ec) co_return false;
   state_->counters.websocket_frames_sent.fetch_add(1, std::memory_order_relaxed);
   co_return true;
+}
+
+asio::awaitable<void> connection::close_stream(const websocket::close_reason& reason) {
+  auto timer = watchdog(co_await asio::this_coro::executor);
+  // A failed close needs nothing more: the connection ends either way.
+  (void)co_await ws_->async_close(reason, as_tuple(use_awaitable));
+  timer.cancel();
 }
 
 // Reads (and ignores) client messages so that pings, pongs and the close handshake are served.

@@ -187,6 +187,24 @@ TEST(stream, a_slow_client_is_dropped_with_1008_while_others_keep_receiving) {
   EXPECT_NE(metrics.find("gyrorts_websocket_dropped_total 1\n"), std::string::npos);
 }
 
+TEST(stream, a_client_that_never_reads_is_cut_off_after_the_write_timeout) {
+  server_config config = test_config();
+  config.stream_send_buffer = 16 * 1024;
+  config.stream_write_timeout = std::chrono::milliseconds(300);
+  running_server server(config, {/*ring_capacity=*/64, /*subscriber_queue=*/16});
+  ws_client stalled(server.port(), "/api/v1/stream", viewer_token, /*receive_buffer=*/4096);
+  wait_for_clients(server, 1);
+  for (std::int64_t seq = 1; seq <= 5000 && server.backend().hub().stats().dropped == 0; ++seq)
+    server.backend().record(memory_backend::make_fix("s1", "t1", seq));
+  EXPECT_EQ(server.backend().hub().stats().dropped, 1u);
+  // Its last write or the close handshake never completes: after the write timeout the watchdog
+  // closes the connection and the server forgets it.
+  const auto& clients = server.api().counters().websocket_clients;
+  for (int i = 0; i < 500 && clients.load() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(clients.load(), 0u);
+}
+
 TEST(stream, shutdown_closes_streams_with_going_away) {
   auto server = std::make_unique<running_server>();
   ws_client ws(server->port(), "/api/v1/stream", viewer_token);
