@@ -34,8 +34,7 @@ constexpr std::array<std::string_view, station_event_count> event_names{
     "link_lost",       "levelled",      "level_failed",
     "oriented",        "orient_failed", "found",
     "not_found",       "registered",    "sight_registered",
-    "register_failed", "lost",          "reacquired",
-    "gave_up",
+    "register_failed", "lost",          "gave_up",
 };
 
 // Rows common to several states are spelled out: the table is the one place to read.
@@ -75,7 +74,6 @@ constexpr std::array table{
     transition_row{s::searching_target, e::gave_up, s::target_lost},
     transition_row{s::target_lost, e::search_target, s::searching_target},
     transition_row{s::target_lost, e::stop, s::set_up},
-    transition_row{s::target_lost, e::reacquired, s::tracking},
     // Support advance: set up again from levelling.
     transition_row{s::idle, e::moved, s::levelling},
     transition_row{s::ready_for_control_point, e::moved, s::levelling},

@@ -52,12 +52,11 @@ enum class station_event_kind : std::uint8_t {
   sight_registered,  // one control point stored, more to observe (free station)
   register_failed,
   lost,
-  reacquired,
   gave_up,  // re-acquisition or repeated control point failures exhausted: alert
 };
 
 inline constexpr std::size_t station_state_count = 14;
-inline constexpr std::size_t station_event_count = 27;
+inline constexpr std::size_t station_event_count = 26;
 
 std::string_view to_string(station_state state);
 std::string_view to_string(station_event_kind event);

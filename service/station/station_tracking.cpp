@@ -73,9 +73,13 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   std::vector<attempt> attempts;
   const bool reacquire = reacquiring_;
   reacquiring_ = false;
-  if (auto it = filters_.find(id); reacquire && it != filters_.end() && it->second.initialised()) {
-    const auto p = it->second.predicted_direction(setup, seconds_since_epoch(clock::now()),
-                                                  target->reflector_height, site_.reduction);
+  // A lost prism is first looked for where the Kalman filter predicts it, while the prediction is
+  // recent enough to mean something (the shearer keeps its speed for tens of seconds).
+  const double now_s = seconds_since_epoch(clock::now());
+  if (auto it = filters_.find(id);
+      it != filters_.end() && it->second.initialised() && now_s - it->second.state().t < 60.0) {
+    const auto p =
+        it->second.predicted_direction(setup, now_s, target->reflector_height, site_.reduction);
     attempts.push_back(
         {p.hz, p.v, geo::deg_to_rad(config_.reacquire_window_deg), "prediction", std::nullopt});
   }
