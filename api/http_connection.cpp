@@ -11,6 +11,8 @@
 #include <boost/asio/this_coro.hpp>
 #include <boost/asio/use_awaitable.hpp>
 #include <boost/beast/core/error.hpp>
+#include <boost/beast/core/string.hpp>
+#include <boost/beast/http/empty_body.hpp>
 #include <boost/beast/http/error.hpp>
 #include <boost/beast/http/parser.hpp>
 #include <boost/beast/http/read.hpp>
@@ -18,6 +20,7 @@
 #include <boost/beast/websocket/rfc6455.hpp>
 
 #include <exception>
+#include <tuple>
 #include <variant>
 
 namespace gyrorts::api {
@@ -104,7 +107,18 @@ asio::awaitable<void> connection::serve_http() {
     parser.header_limit(static_cast<std::uint32_t>(cfg.max_header_bytes));
     parser.body_limit(cfg.max_body_bytes);
     stream_.expires_after(cfg.request_timeout);
-    auto [ec, n] = co_await http::async_read(stream_, buffer, parser, as_tuple(use_awaitable));
+    auto [ec, n] =
+        co_await http::async_read_header(stream_, buffer, parser, as_tuple(use_awaitable));
+    if (!ec && !parser.is_done()) {
+      // A client that asked may send the body only after "100 Continue" (curl does, > 1 KiB).
+      if (beast::iequals(parser.get()[http::field::expect], "100-continue")) {
+        http::response<http::empty_body> go_on{http::status::continue_, 11};
+        std::tie(ec, n) = co_await http::async_write(stream_, go_on, as_tuple(use_awaitable));
+      }
+      if (!ec)
+        std::tie(ec, n) =
+            co_await http::async_read(stream_, buffer, parser, as_tuple(use_awaitable));
+    }
     if (ec == http::error::body_limit) {
       co_await send_error_and_close(
           413, "too_large", "the body exceeds " + std::to_string(cfg.max_body_bytes) + " bytes");

@@ -87,7 +87,7 @@ asio::awaitable<void> server::accept_loop() {
   for (;;) {
     auto [ec, socket] = co_await acceptor_.async_accept(asio::make_strand(io_),
                                                         asio::as_tuple(asio::use_awaitable));
-    if (state->stopping.load() || !acceptor_.is_open()) co_return;
+    if (!acceptor_.is_open()) co_return;
     if (ec) {
       if (ec == asio::error::operation_aborted) co_return;
       // Out of descriptors and the like: wait a little rather than spin.
@@ -99,7 +99,10 @@ asio::awaitable<void> server::accept_loop() {
     socket.set_option(tcp::no_delay(true), ignored);
     std::shared_ptr<connection> conn;
     {
+      // Registered under the same lock that shutdown() sets `stopping` under: a connection is
+      // either in shutdown's snapshot or never started.
       const std::lock_guard lock(state->mutex);
+      if (state->stopping.load()) co_return;
       if (state->connections.size() < state->config.max_connections) {
         const std::uint64_t id = state->next_id++;
         conn = std::make_shared<connection>(state, id, std::move(socket));
@@ -124,7 +127,10 @@ asio::awaitable<void> server::accept_loop() {
 }
 
 asio::awaitable<void> server::shutdown(std::chrono::milliseconds grace) {
-  state_->stopping.store(true);
+  {
+    const std::lock_guard lock(state_->mutex);
+    state_->stopping.store(true);
+  }
   asio::post(acceptor_.get_executor(), [this] {
     boost::system::error_code ignored;
     acceptor_.close(ignored);

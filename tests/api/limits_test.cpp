@@ -3,6 +3,7 @@
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/read.hpp>
+#include <boost/asio/read_until.hpp>
 #include <boost/asio/write.hpp>
 
 #include <gtest/gtest.h>
@@ -70,6 +71,26 @@ TEST(limits, malformed_http_is_400) {
   EXPECT_EQ(http_call(server.port(), verb::get, "/api/v1/health").status, 200u);  // still serving
 }
 
+TEST(limits, expect_100_continue_is_answered_before_the_body) {
+  running_server server;
+  asio::io_context io;
+  tcp::socket socket(io);
+  socket.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), server.port()));
+  const std::string body = R"([{"id":"t7"}])";
+  asio::write(socket,
+              asio::buffer("PUT /api/v1/targets HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                           std::string(operator_token) + "\r\nContent-Length: " +
+                           std::to_string(body.size()) + "\r\nExpect: 100-continue\r\n\r\n"));
+  std::string got;
+  asio::read_until(socket, asio::dynamic_buffer(got), "\r\n\r\n");
+  EXPECT_EQ(got.substr(0, 25), "HTTP/1.1 100 Continue\r\n\r\n");
+  got.erase(0, got.find("\r\n\r\n") + 4);
+  asio::write(socket, asio::buffer(body));
+  asio::read_until(socket, asio::dynamic_buffer(got), "\r\n\r\n");
+  EXPECT_EQ(got.substr(0, 15), "HTTP/1.1 200 OK");
+  EXPECT_EQ(server.backend().targets(), nlohmann::json::parse(body));
+}
+
 TEST(limits, a_request_that_takes_too_long_is_cut_off) {
   server_config config = test_config();
   config.request_timeout = std::chrono::milliseconds(300);
@@ -109,6 +130,9 @@ TEST(limits, shutdown_closes_idle_keep_alive_connections_and_stops_accepting) {
   asio::io_context io;
   tcp::socket idle(io);
   idle.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), server.port()));
+  for (int i = 0; i < 100 && server.api().counters().connections_open.load() < 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(server.api().counters().connections_open.load(), 1u);  // a registered connection
   const auto port = server.port();
   server.shutdown();
   EXPECT_TRUE(closed_by_server(idle, std::chrono::seconds(5)));
