@@ -182,7 +182,6 @@ void instrument_engine::reset_settings(sim_time now) {
   if (levelling_.state == op_state::running) levelling_.state = op_state::failed;
   levelling_.state = op_state::idle;
   truth_.set_orientation(now, index_orientation_);
-  pointing_.v = std::min(pointing_.v, geo::two_pi - pointing_.v);
 }
 
 void instrument_engine::apply_params(sim_time now, const scene& updated) {

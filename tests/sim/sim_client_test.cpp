@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <thread>
 
 namespace gyrorts::sim {
@@ -129,6 +130,11 @@ TEST(SimClient, PaperExperimentThroughTheProjectsClient) {
     const auto x =
         test::expect_sight(s, station, omega, mark_of(truth, target), reflector_of(s, target));
     ASSERT_TRUE(c(c.instrument.point_at(x.hz, x.v))) << target;
+    if (target == "508-1") {
+      // 508-3 lies half a degree beside it, 33 m further: PowerSearch's range tells them apart.
+      const drivers::search_window window{geo::deg_to_rad(1.0), geo::deg_to_rad(1.0)};
+      ASSERT_TRUE(c(c.instrument.power_search(window, 45.0, 70.0)));
+    }
     ASSERT_TRUE(acquire(c, false)) << target;
     for (int k = 0; k < 120; ++k) {
       const auto m = c(c.instrument.measure());
@@ -161,6 +167,13 @@ TEST(SimClient, PaperExperimentThroughTheProjectsClient) {
   }
   std::sort(epoch_offsets.begin(), epoch_offsets.end());
   EXPECT_LT(epoch_offsets[epoch_offsets.size() / 2], 0.02);  // the median
+
+  // Every sight measured the prism it was meant for.
+  std::map<std::string, int> per_prism;
+  for (const auto* line : served) ++per_prism[(*line)["prism"].get<std::string>()];
+  for (const std::string target : {"BS1", "BS2", "508-1", "508-2", "508-3", "508-4"}) {
+    EXPECT_EQ(per_prism[target], 120) << target;
+  }
 
   std::size_t seeks = 0;
   for (const auto& line : log) {

@@ -105,12 +105,12 @@ TEST(SimFaults, EachFaultAsAnInstrumentWouldShowIt) {
   EXPECT_EQ(sim.stop(), 0);
 }
 
-// The mover of the unit scene, faster and further along, reaches the leg about 9.7 s after boot.
+// The mover of the unit scene, faster and further along, reaches the leg about 11.7 s after boot.
 TEST(SimFaults, OcclusionLosesTheLockWhenTheTruthSaysSo) {
   const auto dir = test::scratch_dir("occlusion");
   auto doc = test::base_scene();
   doc["targets"][2]["path"]["speed_mps"] = 2.0;
-  doc["targets"][2]["path"]["start_m"] = 10.0;
+  doc["targets"][2]["path"]["start_m"] = 6.0;
   const auto scene_path = dir + "/scene.json";
   std::ofstream(scene_path) << doc.dump(2);
   const auto log_path = dir + "/truth.jsonl";
@@ -119,16 +119,16 @@ TEST(SimFaults, OcclusionLosesTheLockWhenTheTruthSaysSo) {
                         dir + "/stderr.txt");
   ASSERT_NE(sim.geocom_port(), 0) << sim.start_line();
   const auto s = parse_scene(doc);
-  // Independently: the sight to (N = 10 + 2 t, E = 30) passes within 0.2 m of (15, 15).
+  // Independently: the sight to (N = 6 + 2 t, E = 30) passes within 0.2 m of (15, 15).
   double hidden = -1.0;
-  for (double t = 0.0; t < 10.0; t += 1e-4) {
-    const double n = 10.0 + 2.0 * t;
+  for (double t = 0.0; t < 15.0; t += 1e-4) {
+    const double n = 6.0 + 2.0 * t;
     if (15.0 * std::abs(30.0 - n) / std::hypot(n, 30.0) < 0.2) {
       hidden = t;
       break;
     }
   }
-  ASSERT_GT(hidden, 9.0);
+  ASSERT_GT(hidden, 11.0);
   const auto boot = parse_iso8601(
       test::http(sim.control_port(), "GET", "/status").body["boot"].get<std::string>());
   ASSERT_TRUE(boot);
@@ -136,7 +136,7 @@ TEST(SimFaults, OcclusionLosesTheLockWhenTheTruthSaysSo) {
   client c(test::client_config(sim.geocom_port()));
   ASSERT_TRUE(c(c.instrument.connect()));
   ASSERT_TRUE(c(c.instrument.level()));
-  const auto when = *boot + std::chrono::seconds(4);
+  const auto when = *boot + std::chrono::seconds(6);
   const auto truth = test::http(sim.control_port(), "GET", "/truth?t=" + format_iso8601(when)).body;
   const auto& st = truth["station"];
   const auto& mover = truth["targets"][2];
@@ -154,7 +154,7 @@ TEST(SimFaults, OcclusionLosesTheLockWhenTheTruthSaysSo) {
   ASSERT_TRUE(locked);
   ASSERT_TRUE(c(c.instrument.start_tracking()));
   std::optional<std::chrono::system_clock::time_point> lost_at;
-  while (std::chrono::system_clock::now() < *boot + std::chrono::seconds(12)) {
+  while (std::chrono::system_clock::now() < *boot + std::chrono::seconds(14)) {
     const auto m = c(c.instrument.measure());
     ASSERT_TRUE(m);
     if (!m->slope) {
