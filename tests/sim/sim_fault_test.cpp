@@ -1,6 +1,6 @@
 // sim_fault_test.cpp: every fault of the control endpoint, and an occlusion, as the project's
 // client sees them: drop -> EOF, stall -> timeout, garbage -> rejected lines, reboot -> busy then
-// lost lock and set-up, occlusion -> angles only and no lock.
+// lost lock and set-up, support advance -> tilt jump, occlusion -> angles only and no lock.
 #include "drivers/geocom/rpc_com.hpp"
 #include "drivers/geocom/rpc_tmc.hpp"
 #include "drivers/sim/scene.hpp"
@@ -102,6 +102,21 @@ TEST(SimFaults, EachFaultAsAnInstrumentWouldShowIt) {
   EXPECT_EQ(parsed->e0, 0.0);
   EXPECT_EQ(parsed->instrument_height, 0.0);
   EXPECT_EQ(test::http(control, "GET", "/status").body["levelling"], "idle");
+
+  // Support advance: the instrument, level again, sees a tilt jump; the truth moved 0.8 m.
+  const auto levelled = c(c.instrument.level());
+  ASSERT_TRUE(levelled);
+  const auto moved = test::http(control, "POST", "/station/advance");
+  ASSERT_EQ(moved.status, 200);
+  EXPECT_NEAR(std::hypot(moved.body["station"]["northing"].get<double>() - station.northing,
+                         moved.body["station"]["easting"].get<double>() - station.easting),
+              s.station.advance.distance, 1e-9);
+  const auto tilted = c(c.instrument.read_level());
+  ASSERT_TRUE(tilted);
+  EXPECT_FALSE(tilted->level);
+  EXPECT_GT(std::hypot(tilted->cross_tilt_rad - levelled->cross_tilt_rad,
+                       tilted->length_tilt_rad - levelled->length_tilt_rad),
+            geo::arcsec_to_rad(10.0));
   EXPECT_EQ(sim.stop(), 0);
 }
 
