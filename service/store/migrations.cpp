@@ -8,7 +8,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <regex>
+#include <string_view>
 
 namespace gyrorts::service::store {
 
@@ -29,6 +29,21 @@ std::string checksum(pqxx::connection& c, const std::string& content) {
       .as<std::string>();
 }
 
+// NNNN_name.sql with name in [a-z0-9_]+: the version, or -1. (Not std::regex: GCC 12 at -O2 with
+// the sanitizers warns inside <regex>.)
+int version_of(std::string_view name) {
+  constexpr std::string_view ext = ".sql";
+  if (name.size() < 4 + 1 + 1 + ext.size() || !name.ends_with(ext) || name[4] != '_') return -1;
+  int version = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (name[i] < '0' || name[i] > '9') return -1;
+    version = version * 10 + (name[i] - '0');
+  }
+  for (const char c : name.substr(5, name.size() - 5 - ext.size()))
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return -1;
+  return version;
+}
+
 bool has_first_migration(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return false;
@@ -43,16 +58,15 @@ bool has_first_migration(const fs::path& dir) {
 std::vector<migration_file> list_migrations(const fs::path& dir) {
   if (!fs::is_directory(dir))
     throw migration_error("", "migrations directory " + dir.string() + " does not exist");
-  static const std::regex name_re("([0-9]{4})_[a-z0-9_]+\\.sql");
   std::vector<migration_file> out;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     if (e.path().extension() != ".sql") continue;
-    std::smatch m;
-    if (!std::regex_match(name, m, name_re))
+    const int version = version_of(name);
+    if (version < 0)
       throw migration_error(
           name, "migration file " + name + " is not named NNNN_name.sql (four digits, [a-z0-9_])");
-    out.push_back({std::stoi(m[1].str()), name, e.path()});
+    out.push_back({version, name, e.path()});
   }
   std::sort(out.begin(), out.end(),
             [](const auto& a, const auto& b) { return a.version < b.version; });
