@@ -1,2 +1,10 @@
-# service/analysis: statistics of stored tracks (the paper's Tables 2-4).
-target_sources(gyrorts_service PRIVATE track_analysis.cpp)
+# service/analysis: statistics of stored tracks (the paper's Tables 2-4), passes, SVG plots, report.
+target_sources(gyrorts_service PRIVATE
+  track_analysis.cpp
+  passes.cpp
+  plots.cpp
+  report_plots.cpp
+  report_tables.cpp
+  svg_writer.cpp
+  ${PROJECT_SOURCE_DIR}/service/cli/report_command.cpp
+)

@@ -11,6 +11,7 @@ int geo_command(std::span<char* const> args);
 int migrate_command(std::span<char* const> args);
 int serve_command(std::span<char* const> args);
 int geocom_command(std::span<char* const> args);
+int report_command(std::span<char* const> args);
 
 std::span<const command> commands() {
   static const std::array table{
@@ -19,6 +20,8 @@ std::span<const command> commands() {
       command{"geo", "meridian convergence and scale, gyro error (geo help)", geo_command},
       command{"migrate", "apply the database migrations (--db URL)", migrate_command},
       command{"geocom", "send one GeoCOM request, print the reply as JSON", geocom_command},
+      command{"report", "the paper's Tables 2-4, passes and SVG plots of stored tracks",
+              report_command},
   };
   return table;
 }

@@ -1,0 +1,359 @@
+// report_command.cpp: `gyrorts report`: the paper's Tables 2-4, passes and SVG plots of stored
+// tracks.
+#include "service/analysis/passes.hpp"
+#include "service/analysis/report_plots.hpp"
+#include "service/analysis/report_tables.hpp"
+#include "service/analysis/track_analysis.hpp"
+#include "service/cli/command.hpp"
+#include "service/config/config.hpp"
+#include "service/hub/fix_json.hpp"
+#include "service/store/queries.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gyrorts::cli {
+
+namespace {
+
+constexpr const char* usage_text =
+    "usage: gyrorts report [--db URL] --target ID --truth N,E,H [options]\n"
+    "       gyrorts report [--db URL] --truth-file FILE [--target ID]... [options]\n"
+    "       gyrorts report [--db URL] --target ID --passes [options]\n"
+    "  --control-point N,E,H|ID  the control point distances refer to (an ID needs --config)\n"
+    "  --config FILE             service config: the measuring station's first control point,\n"
+    "                            the targets' corridors (the face direction for --passes)\n"
+    "  --from T, --to T          ISO 8601 bounds on the measurement epoch (inclusive)\n"
+    "  --format json|table|markdown (default json)   --paper FILE  paper-tables.csv beside\n"
+    "  --svg DIR                 write errors.svg, scatter.svg and plan.svg there\n"
+    "  --passes                  split the tracks into passes; --min-pass-length M (default 10)\n";
+
+struct usage_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct options {
+  std::string db;
+  std::vector<std::string> targets;
+  std::optional<geo::grid_point> truth;
+  std::string truth_file;
+  std::string control_point;  // N,E,H or an id
+  std::string config_path;
+  std::optional<service::clock::time_point> from, to;
+  service::report_format format = service::report_format::json;
+  std::string paper_path;
+  std::string svg_dir;
+  bool passes = false;
+  double min_pass_length = 10.0;
+};
+
+std::optional<geo::grid_point> parse_point(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string cell;
+  while (std::getline(in, cell, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(cell.c_str(), &end);
+    if (cell.empty() || *end != '\0' || !std::isfinite(x)) return std::nullopt;
+    v.push_back(x);
+  }
+  if (v.size() != 3 || text.back() == ',') return std::nullopt;
+  return geo::grid_point{v[0], v[1], v[2]};
+}
+
+options parse_args(std::span<char* const> args) {
+  options o;
+  if (const char* env = std::getenv("GYRORTS_DB_URL"); env && *env) o.db = env;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string a = args[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw usage_error(a + " needs a value");
+      return args[++i];
+    };
+    const auto time = [&](const std::string& text) {
+      const auto t = service::parse_utc(text);
+      if (!t) throw usage_error(a + ": not an ISO 8601 time: " + text);
+      return *t;
+    };
+    if (a == "--db") {
+      o.db = value();
+    } else if (a == "--target") {
+      o.targets.push_back(value());
+      if (o.targets.back().empty()) throw usage_error("--target needs an id");
+    } else if (a == "--truth") {
+      const std::string text = value();
+      o.truth = parse_point(text);
+      if (!o.truth) throw usage_error("--truth must be N,E,H (three numbers), not " + text);
+    } else if (a == "--truth-file") {
+      o.truth_file = value();
+    } else if (a == "--control-point") {
+      o.control_point = value();
+    } else if (a == "--config") {
+      o.config_path = value();
+    } else if (a == "--from") {
+      o.from = time(value());
+    } else if (a == "--to") {
+      o.to = time(value());
+    } else if (a == "--format") {
+      const std::string f = value();
+      const auto parsed = service::report_format_from(f);
+      if (!parsed) throw usage_error("--format must be json, table or markdown, not " + f);
+      o.format = *parsed;
+    } else if (a == "--paper") {
+      o.paper_path = value();
+    } else if (a == "--svg") {
+      o.svg_dir = value();
+    } else if (a == "--passes") {
+      o.passes = true;
+    } else if (a == "--min-pass-length") {
+      const std::string text = value();
+      char* end = nullptr;
+      o.min_pass_length = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || !(o.min_pass_length > 0.0) ||
+          !std::isfinite(o.min_pass_length))
+        throw usage_error("--min-pass-length must be a positive number of metres");
+    } else {
+      throw usage_error("unknown argument " + a);
+    }
+  }
+  if (o.db.empty()) throw usage_error("no database: give --db URL or set GYRORTS_DB_URL");
+  if (o.truth && !o.truth_file.empty()) throw usage_error("give --truth or --truth-file, not both");
+  if (o.truth && o.targets.size() != 1) throw usage_error("--truth needs exactly one --target");
+  if (o.truth_file.empty() && o.targets.empty()) throw usage_error("--target ID is required");
+  if (!o.truth && o.truth_file.empty() && !o.passes)
+    throw usage_error("give --truth N,E,H, --truth-file FILE or --passes");
+  if (o.from && o.to && *o.from > *o.to) throw usage_error("--from is after --to");
+  return o;
+}
+
+// CSV lines "ID,N,E,H" (a header and '#' lines are skipped), or the simulator's GET /truth JSON
+// ({"targets": [{"id","northing","easting","height"}]}); in the file's order.
+std::vector<std::pair<std::string, geo::grid_point>> read_truth_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw usage_error("cannot read the truth file " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string content = text.str();
+  std::vector<std::pair<std::string, geo::grid_point>> out;
+  const auto first = content.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && content[first] == '{') {
+    try {
+      const auto doc = nlohmann::json::parse(content);
+      for (const auto& t : doc.at("targets"))
+        out.emplace_back(
+            t.at("id").get<std::string>(),
+            geo::grid_point{t.at("northing").get<double>(), t.at("easting").get<double>(),
+                            t.at("height").get<double>()});
+    } catch (const nlohmann::json::exception& e) {
+      throw usage_error(path + ": not a truth document: " + e.what());
+    }
+  } else {
+    std::stringstream lines(content);
+    std::string line;
+    for (int n = 1; std::getline(lines, line); ++n) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.empty() || line.front() == '#') continue;
+      const auto comma = line.find(',');
+      const auto point =
+          comma == std::string::npos ? std::nullopt : parse_point(line.substr(comma + 1));
+      if (!point) {
+        if (out.empty() && n == 1) continue;  // a header
+        throw usage_error(path + ":" + std::to_string(n) + ": expected ID,N,E,H");
+      }
+      out.emplace_back(line.substr(0, comma), *point);
+    }
+  }
+  if (out.empty()) throw usage_error(path + ": no targets");
+  return out;
+}
+
+// The control point of a target: given, named, or the measuring station's first one.
+std::optional<geo::grid_point> control_point_of(const options& o,
+                                                const service::service_config* config,
+                                                const std::vector<service::fix>& fixes) {
+  if (!o.control_point.empty()) {
+    if (const auto p = parse_point(o.control_point)) return p;
+    if (!config) throw usage_error("--control-point " + o.control_point + " needs --config FILE");
+    const auto* cp = config->find_control_point(o.control_point);
+    if (!cp) throw usage_error("unknown control point " + o.control_point + " in " + o.config_path);
+    return geo::grid_point{cp->northing, cp->easting, cp->height};
+  }
+  if (!config || fixes.empty()) return std::nullopt;
+  for (const auto& s : config->stations)
+    if (s.id == fixes.front().station && !s.control_points.empty())
+      if (const auto* cp = config->find_control_point(s.control_points.front()))
+        return geo::grid_point{cp->northing, cp->easting, cp->height};
+  return std::nullopt;
+}
+
+// The face's direction from the target's configured corridor (from -> to), if it has a length.
+std::optional<service::line_2d> face_of(const service::service_config* config,
+                                        const std::string& target) {
+  if (!config) return std::nullopt;
+  const auto* tc = config->find_target(target);
+  if (!tc) return std::nullopt;
+  const auto& r = tc->region;
+  const double dn = r.to_northing - r.from_northing, de = r.to_easting - r.from_easting;
+  if (std::hypot(dn, de) == 0.0) return std::nullopt;
+  return service::line_2d{r.from_northing, r.from_easting, std::atan2(de, dn)};
+}
+
+nlohmann::json point_json(const geo::grid_point& p) {
+  return {{"northing", p.northing}, {"easting", p.easting}, {"height", p.height}};
+}
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+int run(const options& o) {
+  std::optional<service::service_config> config;
+  if (!o.config_path.empty()) {
+    try {
+      config = service::load_config(o.config_path);
+    } catch (const service::config_error& e) {
+      throw usage_error(o.config_path + ": " + e.what());
+    }
+  }
+  if (o.truth && o.control_point.empty() && !config)
+    throw usage_error("the relative RMSE needs --control-point N,E,H or --config FILE");
+  std::vector<std::pair<std::string, std::optional<geo::grid_point>>> wanted;
+  if (o.truth) {
+    wanted.emplace_back(o.targets.front(), *o.truth);
+  } else if (!o.truth_file.empty()) {
+    if (o.control_point.empty() && !config)
+      throw usage_error("the relative RMSE needs --control-point N,E,H or --config FILE");
+    const auto truths = read_truth_file(o.truth_file);
+    if (o.targets.empty())
+      for (const auto& [id, p] : truths) wanted.emplace_back(id, p);
+    for (const auto& id : o.targets) {
+      const auto it =
+          std::find_if(truths.begin(), truths.end(), [&](const auto& t) { return t.first == id; });
+      if (it == truths.end())
+        throw usage_error("no truth for target " + id + " in " + o.truth_file);
+      wanted.emplace_back(id, it->second);
+    }
+  } else {
+    for (const auto& id : o.targets) wanted.emplace_back(id, std::nullopt);
+  }
+  std::vector<service::paper_row> paper;
+  if (!o.paper_path.empty()) {
+    try {
+      paper = service::read_paper_tables(o.paper_path);
+    } catch (const std::runtime_error& e) {
+      throw usage_error(e.what());
+    }
+  }
+
+  service::store::query_client db(o.db);
+  std::vector<service::target_track> tracks;
+  for (const auto& [id, truth] : wanted) {
+    auto fixes = db.analysis_fixes(id, o.from, o.to);
+    if (fixes.empty()) {
+      std::cerr << "gyrorts report: no fixes of target " << id << " in the range\n";
+      return 1;
+    }
+    tracks.push_back({id, std::move(fixes), truth, face_of(config ? &*config : nullptr, id)});
+  }
+
+  std::vector<service::track_analysis> analyses;
+  std::vector<service::plan_marker> markers;
+  nlohmann::json objects = nlohmann::json::array();
+  std::map<std::string, std::vector<service::shearer_pass>> passes;
+  for (const auto& t : tracks) {
+    nlohmann::json obj{{"target", t.target}, {"n", t.fixes.size()}};
+    if (t.truth) {
+      const auto cp = control_point_of(o, config ? &*config : nullptr, t.fixes);
+      if (!cp) throw usage_error("no control point for " + t.target + ": give --control-point");
+      std::vector<geo::grid_point> positions;
+      for (const auto& f : t.fixes) positions.push_back(f.position);
+      analyses.push_back(service::analyse_track(t.target, positions, *t.truth, *cp));
+      obj = service::to_json(analyses.back());
+      obj["truth"] = point_json(*t.truth);
+      obj["control_point"] = point_json(*cp);
+      if (markers.empty()) markers.push_back({"control point", *cp});
+    }
+    if (o.passes) {
+      service::pass_options po;
+      po.min_length = o.min_pass_length;
+      po.face = t.face;
+      auto& list = passes[t.target] = service::split_passes(t.fixes, po);
+      obj["passes"] = nlohmann::json::array();
+      for (const auto& p : list) obj["passes"].push_back(service::to_json(p));
+    }
+    objects.push_back(std::move(obj));
+  }
+
+  if (o.format == service::report_format::json) {
+    const bool single = o.targets.size() == 1;
+    const nlohmann::json out = single ? objects.front() : nlohmann::json{{"targets", objects}};
+    std::cout << out.dump(2) << "\n";
+  } else {
+    if (!analyses.empty()) std::cout << service::format_tables(analyses, o.format, paper);
+    for (const auto& [id, list] : passes)
+      std::cout << "\n" << service::format_passes(id, list, o.format);
+  }
+
+  if (!o.svg_dir.empty()) {
+    service::pass_options po;
+    po.min_length = o.min_pass_length;
+    std::filesystem::create_directories(o.svg_dir);
+    for (const auto kind :
+         {service::plot_kind::errors, service::plot_kind::scatter, service::plot_kind::plan}) {
+      const auto path =
+          std::filesystem::path(o.svg_dir) / (std::string(service::to_string(kind)) + ".svg");
+      write_file(path, service::render_plot(kind, tracks, markers, o.passes ? &po : nullptr));
+      std::cerr << "gyrorts report: wrote " << path.string() << "\n";
+    }
+  }
+  return 0;
+}
+
+// Messages (libpq's among them) on one line.
+std::string one_line(std::string text) {
+  for (auto& c : text)
+    if (c == '\n' || c == '\t' || c == '\r') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  std::string out;
+  for (const char c : text)
+    if (c != ' ' || out.empty() || out.back() != ' ') out += c;
+  return out;
+}
+
+}  // namespace
+
+int report_command(std::span<char* const> args) {
+  for (const auto* a : args)
+    if (std::string_view(a) == "--help" || std::string_view(a) == "-h") {
+      std::cout << usage_text;
+      return 0;
+    }
+  try {
+    return run(parse_args(args));
+  } catch (const usage_error& e) {
+    std::cerr << "gyrorts report: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const service::store::db_unavailable& e) {
+    std::cerr << "gyrorts report: database: " << one_line(e.what()) << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "gyrorts report: " << one_line(e.what()) << "\n";
+    return 1;
+  }
+}
+
+}  // namespace gyrorts::cli
