@@ -1,0 +1,207 @@
+// panels.js: the station cards (state, set-up quality, last fix, rate, latency, stream status,
+// command buttons) and the event log.
+
+import {DESCRIPTIONS, DESTRUCTIVE, humanState, stateClass, validCommands} from './commands.js';
+import {clock, coord, duration, el, fixed, mm} from './format.js';
+
+function row(dl, name, key) {
+  dl.appendChild(el('dt', {}, name));
+  const dd = el('dd', {'data-field': key}, '—');
+  dl.appendChild(dd);
+  return dd;
+}
+
+export class StationCard {
+  // onCommand(stationId, command, target) returns a promise; the card shows its outcome.
+  constructor(station, {onCommand}) {
+    this.id = station.id;
+    this.onCommand = onCommand;
+    this.commandsKey = '';
+    this.armed = null;
+    this.node = el('section', {class: 'card station-card', 'data-station': station.id});
+    const head = el('header', {class: 'card-head'});
+    head.appendChild(el('span', {class: 'swatch', style: `background:${station.color}`}));
+    head.appendChild(el('h2', {}, station.id));
+    this.badge = el('span', {class: 'state-badge', 'data-role': 'state'});
+    this.mode = el('span', {class: 'mode-badge'});
+    head.append(this.badge, this.mode);
+    this.node.appendChild(head);
+    this.streamLine = el('div', {class: 'stream-line', 'data-role': 'stream'});
+    this.node.appendChild(this.streamLine);
+
+    const setup = el('div', {class: 'block'});
+    setup.appendChild(el('h3', {}, 'Set-up'));
+    const sdl = el('dl', {class: 'kv'});
+    this.f = {
+      method: row(sdl, 'method', 'setup-method'),
+      quality: row(sdl, 'quality', 'setup-quality'),
+      sigma: row(sdl, 'σ N / E / H', 'setup-sigma'),
+      omega: row(sdl, 'σ orientation', 'setup-omega'),
+      position: row(sdl, 'position', 'setup-position'),
+      instrument: row(sdl, 'instrument', 'instrument'),
+    };
+    setup.appendChild(sdl);
+    this.node.appendChild(setup);
+
+    const fix = el('div', {class: 'block'});
+    fix.appendChild(el('h3', {}, 'Last fix'));
+    const fdl = el('dl', {class: 'kv'});
+    Object.assign(this.f, {
+      target: row(fdl, 'target', 'fix-target'),
+      time: row(fdl, 'epoch (UTC)', 'fix-time'),
+      northing: row(fdl, 'northing', 'fix-northing'),
+      easting: row(fdl, 'easting', 'fix-easting'),
+      height: row(fdl, 'height', 'fix-height'),
+      fixSigma: row(fdl, 'σ N / E / H', 'fix-sigma'),
+      speed: row(fdl, 'speed', 'fix-speed'),
+      flags: row(fdl, 'quality', 'fix-quality'),
+    });
+    fix.appendChild(fdl);
+    this.node.appendChild(fix);
+
+    this.stats = el('div', {class: 'stats'});
+    this.rate = el('span', {'data-role': 'rate'});
+    this.latency = el('span', {'data-role': 'latency'});
+    this.count = el('span', {'data-role': 'fix-count'});
+    this.stats.append(this.rate, this.latency, this.count);
+    this.node.appendChild(this.stats);
+
+    this.commands = el('div', {class: 'commands', 'data-role': 'commands'});
+    this.node.appendChild(this.commands);
+    this.notice = el('div', {class: 'notice', role: 'status', 'data-role': 'notice'});
+    this.node.appendChild(this.notice);
+  }
+
+  update(s, model, role, targets, now = Date.now()) {
+    this.badge.textContent = humanState(s.state);
+    this.badge.className = `state-badge state-${stateClass(s.state)}`;
+    this.badge.dataset.state = s.state;
+    this.mode.textContent = s.automatic ? 'automatic' : 'manual';
+    this.mode.className = `mode-badge ${s.automatic ? 'auto' : 'manual'}`;
+    this.updateStream(s.stream, now);
+
+    const su = s.setup;
+    this.f.method.textContent = su ? su.method.replace('_', ' ') : 'not set up';
+    this.f.quality.textContent = su ? `${su.quality ?? '—'}${Number.isFinite(su.sigma0) ? ` · σ₀ ${fixed(su.sigma0, 2)}` : ''}` : '—';
+    this.f.quality.className = su && su.quality && su.quality !== 'ok' ? 'warn' : '';
+    this.f.sigma.textContent = su?.sigma ? `${mm(su.sigma.northing)} / ${mm(su.sigma.easting)} / ${mm(su.sigma.height)} mm` : '—';
+    this.f.omega.textContent = Number.isFinite(su?.sigma?.omega_arcsec) ? `${fixed(su.sigma.omega_arcsec, 1)}″` : '—';
+    this.f.position.textContent = su ? `N ${coord(su.northing)}  E ${coord(su.easting)}` : '—';
+    this.f.instrument.textContent = s.instrument ? `${s.instrument.name} #${s.instrument.serial}` : '—';
+
+    const fx = s.lastFix;
+    this.f.target.textContent = fx ? `${fx.target}  #${fx.seq}` : '—';
+    this.f.time.textContent = fx ? clock(fx.t) : '—';
+    this.f.northing.textContent = fx ? `${coord(fx.northing)} m` : '—';
+    this.f.easting.textContent = fx ? `${coord(fx.easting)} m` : '—';
+    this.f.height.textContent = fx ? `${coord(fx.height)} m` : '—';
+    this.f.fixSigma.textContent = fx?.sigma ? `${mm(fx.sigma.northing)} / ${mm(fx.sigma.easting)} / ${mm(fx.sigma.height)} mm` : '—';
+    const v = fx?.velocity;
+    this.f.speed.textContent = v ? `${mm(Math.hypot(v.northing, v.easting))} mm/s` : '—';
+    this.f.flags.textContent = fx ? (fx.quality?.length ? fx.quality.join(', ') : 'clean') : '—';
+    this.f.flags.className = fx?.quality?.length ? 'warn' : '';
+
+    const rate = model.fixRate(s, now);
+    this.rate.textContent = `${fixed(rate, 1)} Hz`;
+    this.rate.title = 'fixes per second over the last 10 s of measurement epochs';
+    this.latency.textContent = `latency ${duration(model.pageLatency(s))}`;
+    this.latency.title = 'median time from the measurement epoch to this page (last 40 fixes)';
+    this.count.textContent = `${s.fixCount} fixes`;
+    this.count.dataset.count = String(s.fixCount);
+    this.updateCommands(s, role, targets);
+  }
+
+  updateStream(st, now) {
+    let text = st.phase;
+    if (st.phase === 'reconnecting' && st.retryAt) {
+      text += ` in ${Math.max(0, Math.ceil((st.retryAt - now) / 1000))} s`;
+    }
+    if (st.detail) text += ` · ${st.detail}`;
+    this.streamLine.textContent = `stream: ${text}`;
+    this.streamLine.className = `stream-line phase-${st.phase}`;
+    this.streamLine.dataset.phase = st.phase;
+  }
+
+  updateCommands(s, role, targets) {
+    const key = `${role}|${s.state}|${s.automatic}|${s.busy}|${this.armed ?? ''}|${targets.join(',')}`;
+    if (key === this.commandsKey) return;
+    this.commandsKey = key;
+    this.commands.replaceChildren();
+    if (role !== 'operator') {
+      this.commands.appendChild(el('p', {class: 'hint'},
+        role === 'viewer' ? 'Viewer token: commands need an operator token.' : 'Sign in as an operator to give commands.'));
+      return;
+    }
+    let select = null;
+    for (const {command, next} of validCommands(s.state, s.automatic)) {
+      const armed = this.armed === command;
+      const b = el('button', {
+        type: 'button', class: `cmd${DESTRUCTIVE.has(command) ? ' danger' : ''}${armed ? ' armed' : ''}`,
+        'data-command': command, disabled: s.busy,
+        title: `${DESCRIPTIONS[command] ?? command}${next !== s.state ? ` → ${humanState(next)}` : ''}`,
+      }, armed ? `confirm ${command}` : command.replaceAll('_', ' '));
+      b.addEventListener('click', () => this.click(command, select));
+      this.commands.appendChild(b);
+      if (command === 'search_target' && targets.length) {
+        select = el('select', {class: 'target-select', 'aria-label': 'target to search'});
+        for (const t of targets) select.appendChild(el('option', {value: t, selected: t === s.target}, t));
+        this.commands.appendChild(select);
+      }
+    }
+  }
+
+  click(command, select) {
+    if (DESTRUCTIVE.has(command) && this.armed !== command) {
+      this.armed = command;  // a second click within 4 s confirms
+      this.commandsKey = '';
+      clearTimeout(this.armTimer);
+      this.armTimer = setTimeout(() => {
+        this.armed = null;
+        this.commandsKey = '';
+      }, 4000);
+      this.showNotice(`Click "confirm ${command}" to ${DESCRIPTIONS[command].toLowerCase()}.`, 'info');
+      return;
+    }
+    this.armed = null;
+    this.commandsKey = '';
+    const target = command === 'search_target' ? select?.value : undefined;
+    this.onCommand(this.id, command, target);
+  }
+
+  showNotice(text, kind = 'info') {
+    this.notice.textContent = text;
+    this.notice.className = `notice ${kind}`;
+    this.notice.dataset.kind = kind;
+  }
+}
+
+export class EventLog {
+  constructor(root) {
+    this.root = root;
+    this.body = root.querySelector('tbody');
+    this.status = root.querySelector('[data-role="events-status"]');
+  }
+
+  setStatus(text, kind = '') {
+    this.status.textContent = text;
+    this.status.className = `events-status ${kind}`;
+  }
+
+  render(events) {
+    const rows = events.slice(0, 60).map((e) => {
+      const tr = el('tr', {class: `ev-${e.kind ?? 'event'}`});
+      tr.appendChild(el('td', {class: 'mono'}, clock(e.t)));
+      tr.appendChild(el('td', {}, e.station));
+      const change = e.from && e.from !== e.state ? `${humanState(e.from)} → ${humanState(e.state)}` : humanState(e.state);
+      tr.appendChild(el('td', {class: `st state-${stateClass(e.state)}`}, change));
+      tr.appendChild(el('td', {class: 'reason'}, `${e.reason ?? ''}${e.role ? ` (${e.role})` : ''}`));
+      return tr;
+    });
+    if (!rows.length) {
+      const tr = el('tr', {class: 'ev-empty'});
+      tr.appendChild(el('td', {colspan: 4, class: 'hint'}, 'No station events since the page was loaded.'));
+      rows.push(tr);
+    }
+    this.body.replaceChildren(...rows);
+  }
+}
