@@ -6,3 +6,8 @@ target_compile_options(gyrorts_warnings INTERFACE
 if(GYRORTS_WERROR)
   target_compile_options(gyrorts_warnings INTERFACE -Werror)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 with optimisation reports the operator delete of every Asio coroutine frame as
+  # mismatched with its allocation (a false positive of the coroutine lowering), so it is off.
+  target_compile_options(gyrorts_warnings INTERFACE -Wno-mismatched-new-delete)
+endif()
