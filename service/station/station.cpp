@@ -325,7 +325,7 @@ void station::decide() {
       break;
     case station_state::target_lost:
       next = station_event_kind::search_target;
-      delay = std::chrono::milliseconds(std::min(1000 << std::min(target_failures_, 5), 30000));
+      delay = std::chrono::milliseconds(std::min(1000 << std::min(target_failures_, 5), 10000));
       break;
     case station_state::alert:
       next = station_event_kind::reset;

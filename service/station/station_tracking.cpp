@@ -77,7 +77,7 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   // recent enough to mean something (the shearer keeps its speed for tens of seconds).
   const double now_s = seconds_since_epoch(clock::now());
   if (auto it = filters_.find(id);
-      it != filters_.end() && it->second.initialised() && now_s - it->second.state().t < 60.0) {
+      it != filters_.end() && it->second.initialised() && now_s - it->second.state().t < 180.0) {
     const auto p =
         it->second.predicted_direction(setup, now_s, target->reflector_height, site_.reduction);
     attempts.push_back(
