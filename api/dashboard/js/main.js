@@ -308,6 +308,8 @@ setInterval(() => {
 setInterval(pollHealth, 5000);
 setInterval(pollMetrics, 5000);
 setInterval(() => model.stations.forEach((s) => refreshStation(s.id)), 15000);
+// For diagnostics from the browser console and for tests/browser/render_bench.mjs.
+window.gyrorts = Object.freeze({model, plan, streams});
 pollHealth();
 load().then(pollMetrics);
 requestAnimationFrame(frame);

@@ -154,9 +154,21 @@ export class Model {
 
   addStateMessage(msg) {
     const s = this.station(msg.station);
-    const changed = s.state !== msg.state;
+    const before = s.state;
+    const changed = before !== msg.state;
     s.state = msg.state;
-    this.addEvent({...msg, kind: msg.kind ?? (changed ? 'state_change' : 'event')});
+    const reason = msg.reason ?? '';
+    // An instruction comes twice, as the command ("accept") and as the change it made
+    // ("accept (auto)"), microseconds apart: one row says it all.
+    const prev = this.events[0];
+    if (prev && prev.station === msg.station && prev.state === msg.state &&
+        Math.abs(Date.parse(prev.t) - Date.parse(msg.t)) < 50 &&
+        (reason.startsWith(prev.reason) || prev.reason.startsWith(reason))) {
+      if (reason.length > prev.reason.length) prev.reason = reason;
+      this.dirty.events = true;
+    } else {
+      this.addEvent({...msg, reason, from: changed ? before : undefined, kind: changed ? 'state_change' : 'event'});
+    }
     this.markStation(s.id);
     this.dirty.plan = true;
     this.dirty.header = true;

@@ -104,8 +104,16 @@ export class StationCard {
     const rate = model.fixRate(s, now);
     this.rate.textContent = `${fixed(rate, 1)} Hz`;
     this.rate.title = 'fixes per second over the last 10 s of measurement epochs';
-    this.latency.textContent = `latency ${duration(model.pageLatency(s))}`;
-    this.latency.title = 'median time from the measurement epoch to this page (last 40 fixes)';
+    const age = fx ? now - Date.parse(fx.t) : NaN;
+    if (age > 3000) {
+      this.latency.textContent = `last fix ${duration(age)} ago`;
+      this.latency.title = 'no fix has come for a while (target hidden, station stopped?)';
+      this.latency.className = 'warn';
+    } else {
+      this.latency.textContent = `latency ${duration(model.pageLatency(s))}`;
+      this.latency.title = 'median time from the measurement epoch to this page (last 40 fixes)';
+      this.latency.className = '';
+    }
     this.count.textContent = `${s.fixCount} fixes`;
     this.count.dataset.count = String(s.fixCount);
     this.updateCommands(s, role, targets);

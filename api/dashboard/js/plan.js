@@ -209,10 +209,18 @@ export class PlanView {
       if (r) {
         const x1 = this.x(r.from_easting), y1 = this.y(r.from_northing);
         const x2 = this.x(r.to_easting), y2 = this.y(r.to_northing);
-        const w = Math.max(2, 2 * r.half_width * this.view.scale);
-        const node = Math.hypot(x2 - x1, y2 - y1) < 0.5
-          ? svg('circle', {cx: x1, cy: y1, r: w / 2, class: 'region'})
-          : svg('line', {x1, y1, x2, y2, 'stroke-width': w, class: 'region corridor'});
+        const hw = Math.max(1, r.half_width * this.view.scale);
+        const len = Math.hypot(x2 - x1, y2 - y1);
+        let node;
+        if (len < 0.5) {
+          node = svg('circle', {cx: x1, cy: y1, r: hw, class: 'region'});
+        } else {
+          // The corridor: a band of half_width either side of the line from -> to.
+          const ox = (-(y2 - y1) / len) * hw, oy = ((x2 - x1) / len) * hw;
+          const pts = [[x1 + ox, y1 + oy], [x2 + ox, y2 + oy], [x2 - ox, y2 - oy], [x1 - ox, y1 - oy]];
+          node = svg('polygon', {points: pts.map((p) => p.map((v) => v.toFixed(1)).join(',')).join(' '), class: 'region'});
+          regions.appendChild(svg('line', {x1, y1, x2, y2, class: 'corridor-axis'}));
+        }
         node.appendChild(svg('title', {}, `search corridor of ${t.id} (half width ${r.half_width} m)`));
         regions.appendChild(node);
       }

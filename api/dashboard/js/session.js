@@ -35,7 +35,7 @@ export function readUrlOptions() {
       .filter(Boolean);
   return {
     trailMinutes: number('trail', 10, 0.1, 240),
-    trailCap: Math.round(number('trail_points', 3000, 10, 50000)),
+    trailCap: Math.round(number('trail_points', 3000, 2, 50000)),
     exaggeration: number('exaggeration', 0, 0, 1e6),  // 0: chosen from the view
     stations: list('stations'),
     theme: params.get('theme') === 'light' ? 'light' : 'dark',

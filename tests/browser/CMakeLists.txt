@@ -1,0 +1,20 @@
+# tests/browser: the dashboard in headless Chromium (playwright-core, label browser) and the check
+# that the page's command table mirrors the station's state machine (plain node, label unit).
+find_program(GYRORTS_NODE node)
+if(NOT GYRORTS_NODE)
+  # Registered all the same, so that a machine without Node.js fails the test instead of skipping.
+  set(GYRORTS_NODE node)
+endif()
+
+add_test(NAME dashboard_browser
+  COMMAND ${GYRORTS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_test.mjs
+          --gyrorts $<TARGET_FILE:gyrorts> --sim $<TARGET_FILE:gyrorts-sim>
+          --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dashboard_browser PROPERTIES LABELS browser TIMEOUT 300)
+
+add_test(NAME dashboard_commands_table
+  COMMAND ${GYRORTS_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/commands_table_test.mjs
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dashboard_commands_table PROPERTIES LABELS unit TIMEOUT 60
+  ENVIRONMENT "GYRORTS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

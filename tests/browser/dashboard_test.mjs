@@ -1,0 +1,209 @@
+// dashboard_test.mjs: the dashboard in headless Debian Chromium (playwright-core) against a real
+// gyrorts serve and gyrorts-sim on the paper's scene: load, fixes, state changes, operator
+// commands, a refused command's 409 message, a reload resuming the trail, a screenshot.
+// Usage: node dashboard_test.mjs --gyrorts BIN --sim BIN --source DIR --out DIR
+
+import {mkdirSync, mkdtempSync, rmSync, statSync} from 'node:fs';
+import {join, resolve} from 'node:path';
+import {parseArgs} from 'node:util';
+import {call, startSystem, stopAll, until} from './harness.mjs';
+
+const {values: args} = parseArgs({
+  options: {
+    gyrorts: {type: 'string', default: process.env.GYRORTS_BIN},
+    sim: {type: 'string', default: process.env.GYRORTS_SIM_BIN},
+    source: {type: 'string', default: resolve(import.meta.dirname, '../..')},
+    out: {type: 'string', default: process.env.GYRORTS_BROWSER_OUT ?? process.cwd()},
+    chromium: {type: 'string', default: process.env.GYRORTS_CHROMIUM ?? '/usr/bin/chromium'},
+  },
+});
+if (!args.gyrorts || !args.sim) {
+  console.error('usage: node dashboard_test.mjs --gyrorts BIN --sim BIN [--source DIR] [--out DIR]');
+  process.exit(2);
+}
+
+let chromium;
+try {
+  ({chromium} = await import('playwright-core'));
+} catch {
+  console.error('playwright-core is not installed: run scripts/bootstrap (npm ci in tests/browser)');
+  process.exit(1);
+}
+
+const OPERATOR = 'demo-operator';
+const STATION = 'rts-1';
+const started = Date.now();
+const results = [];
+const overall = setTimeout(() => {
+  // Below ctest's TIMEOUT, so the children are stopped by us, not left behind.
+  console.error('dashboard_test: overall time limit (240 s) reached');
+  stopAll(1000).finally(() => process.exit(1));
+}, 240000);
+
+function check(name, ok, detail = '') {
+  results.push({name, ok});
+  console.log(`${ok ? 'ok' : 'FAIL'} - ${name}${detail ? `: ${detail}` : ''}`);
+  if (!ok) throw new Error(`check failed: ${name}${detail ? ` (${detail})` : ''}`);
+}
+
+const card = (page) => page.locator(`.station-card[data-station="${STATION}"]`);
+const badgeState = (page) => card(page).locator('[data-role="state"]').getAttribute('data-state');
+const fixCount = async (page) => Number(await card(page).locator('[data-role="fix-count"]').getAttribute('data-count'));
+const marker = (page) => page.locator(`#plan .target-marker[data-station="${STATION}"]`).last();
+const trail = (page) =>
+  page.evaluate(() => {
+    const paths = [...document.querySelectorAll('#plan path.trail')];
+    return {
+      points: paths.reduce((n, p) => n + Number(p.dataset.points), 0),
+      first: Math.min(...paths.map((p) => Number(p.dataset.firstSeq))),
+      keys: paths.map((p) => p.dataset.key),
+    };
+  });
+
+mkdirSync(args.out, {recursive: true});
+const profile = mkdtempSync(join(args.out, 'chromium-profile-'));
+let system;
+let context;
+let status = 0;
+try {
+  system = await startSystem({
+    gyrorts: args.gyrorts,
+    sim: args.sim,
+    scene: join(args.source, 'config/scenes/paper-2023.json'),
+    config: join(args.source, 'config/paper-2023.json'),
+    dashboardDir: join(args.source, 'api/dashboard'),
+    outDir: args.out,
+  });
+  console.log(`service at ${system.base}, simulator control at ${system.simControl}`);
+
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: args.chromium,
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    viewport: {width: 1500, height: 900},
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const pageErrors = [];
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+
+  // 1. The page loads; the token moves from the URL into session storage.
+  // A short trail cap, so that the trail no longer starts at seq 1 when the reload comes (the
+  // stream cannot replay seq 1: since=0 means "live only").
+  await page.goto(`${system.base}/?access_token=${OPERATOR}&trail=10&trail_points=5`);
+  await page.waitForSelector('body[data-ready="true"]', {timeout: 30000});
+  check('page loads', (await page.title()).includes('gyrorts'));
+  check('token removed from the URL', !page.url().includes('access_token'), page.url());
+  check('token kept in sessionStorage', (await page.evaluate(() => sessionStorage.getItem('gyrorts.token'))) === OPERATOR);
+  check('operator role recognised', (await page.locator('#role').textContent()) === 'operator');
+  const eventsStatus = await page.locator('[data-role="events-status"]').textContent();
+  check('no database: the event history says so', /database is away/.test(eventsStatus), eventsStatus);
+
+  // 2. A state change shows: the service starts with the station set up by the automatic mode,
+  // so the page sees it move (levelling, orienting, ...) until it is tracking.
+  const seen = new Set();
+  await until('the station tracking on the page', async () => {
+    seen.add(await badgeState(page));
+    return seen.has('tracking');
+  }, {timeoutMs: 120000, everyMs: 100});
+  check('state changes show', seen.size >= 2, [...seen].join(' -> '));
+  await until('a "tracking" row in the event log', async () =>
+    (await page.locator('#events tbody tr').allTextContents()).some((t) => t.includes('tracking')));
+  check('the event log shows the change to tracking', true);
+
+  // 3. Fixes arrive and move the target marker.
+  await until('a target marker', async () => (await page.locator('#plan .target-marker').count()) > 0);
+  const before = {count: await fixCount(page), seq: Number(await marker(page).getAttribute('data-seq')),
+    n: await marker(page).getAttribute('data-northing'), e: await marker(page).getAttribute('data-easting')};
+  await until('more fixes', async () => (await fixCount(page)) >= before.count + 6);
+  const after = {count: await fixCount(page), seq: Number(await marker(page).getAttribute('data-seq')),
+    n: await marker(page).getAttribute('data-northing'), e: await marker(page).getAttribute('data-easting')};
+  check('the fix counter grows', after.count > before.count, `${before.count} -> ${after.count}`);
+  check('the marker takes newer fixes', after.seq > before.seq, `#${before.seq} -> #${after.seq}`);
+  check('the marker moves', after.n !== before.n || after.e !== before.e, `N ${before.n} -> ${after.n}`);
+  const server = (await call(system.base, 'GET', `/api/v1/stations/${STATION}`, OPERATOR)).body;
+  const shown = Number((await card(page).locator('[data-field="fix-northing"]').textContent()).replace(/[^\d.]/g, ''));
+  check('the last fix shown is the station\'s', Math.abs(shown - server.last_fix.northing) < 0.5,
+    `${shown} vs ${server.last_fix.northing}`);
+  const rate = Number.parseFloat(await card(page).locator('[data-role="rate"]').textContent());
+  check('the fix rate is shown', rate > 0, `${rate} Hz`);
+  await page.waitForTimeout(1500);  // let the trail and the ellipses grow a little for the picture
+  const shot = join(args.out, 'dashboard.png');
+  await page.screenshot({path: shot});
+  check('screenshot written', statSync(shot).size > 10000, shot);
+
+  // 4. An operator command from the page: manual, then stop -> set_up.
+  await card(page).locator('button[data-command="manual"]').click();
+  await until('manual mode on the page', async () =>
+    (await card(page).locator('.mode-badge').textContent()) === 'manual');
+  await card(page).locator('button[data-command="stop"]').click();
+  await until('set_up on the page', async () => (await badgeState(page)) === 'set_up');
+  const confirmed = (await call(system.base, 'GET', `/api/v1/stations/${STATION}`, OPERATOR)).body;
+  check('stop from the page: the station is set up', confirmed.state === 'set_up' && confirmed.automatic === false,
+    `${confirmed.state}, automatic ${confirmed.automatic}`);
+  const buttons = await card(page).locator('button.cmd').evaluateAll((bs) => bs.map((b) => b.dataset.command));
+  check('set_up offers its instructions', ['search_target', 'search_control_point', 'moved', 'reset', 'auto']
+    .every((c) => buttons.includes(c)) && !buttons.includes('stop'), buttons.join(' '));
+
+  // 5. A reload resumes the trail (no fixes arrive in set_up: only `since` can bring it back).
+  await page.waitForTimeout(1200);  // the page saves its stream position every second
+  const beforeReload = await trail(page);
+  check('a trail is drawn', beforeReload.points > 0, `${beforeReload.points} points`);
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]', {timeout: 30000});
+  const afterReload = await until('the trail back after the reload', async () => {
+    const t = await trail(page);
+    return t.points >= beforeReload.points ? t : null;
+  }, {timeoutMs: 15000});
+  check('the reload resumes the trail', afterReload.points >= beforeReload.points && afterReload.first <= beforeReload.first,
+    `${beforeReload.points} points from #${beforeReload.first} -> ${afterReload.points} from #${afterReload.first}`);
+  check('still signed in after the reload', (await page.locator('#role').textContent()) === 'operator');
+
+  // 6. A refused command shows the server's 409 message. A second page whose stream loses the
+  // state messages keeps showing set_up while the station moves on (search_target over REST).
+  const stale = await context.newPage();
+  await stale.routeWebSocket(/\/api\/v1\/stream/, (ws) => {
+    const upstream = ws.connectToServer();
+    upstream.onMessage((m) => {
+      if (!String(m).includes('"type":"state"')) ws.send(m);
+    });
+  });
+  // sessionStorage belongs to one tab: a new tab without the token is asked to sign in.
+  await stale.goto(`${system.base}/`);
+  await stale.waitForSelector('#signin:not([hidden])', {timeout: 30000});
+  check('a new tab without a token asks for one', /needs a token/.test(await stale.locator('#signin-message').textContent()));
+  await stale.fill('#token', OPERATOR);
+  await stale.click('#signin button[type="submit"]');
+  await stale.waitForSelector('body[data-ready="true"]', {timeout: 30000});
+  check('signed in from the sign-in field', (await stale.locator('#role').textContent()) === 'operator');
+  check('set_up shown on the second page', (await badgeState(stale)) === 'set_up');
+  const target = confirmed.target ?? '508-1';
+  const moved = await call(system.base, 'POST', `/api/v1/stations/${STATION}/commands`, OPERATOR,
+    {command: 'search_target', target});
+  check('search_target over REST', moved.status === 200, JSON.stringify(moved.body));
+  await card(stale).locator('button[data-command="search_control_point"]').click();
+  const notice = card(stale).locator('[data-role="notice"]');
+  await until('the refusal on the page', async () => (await notice.getAttribute('data-kind')) === 'error');
+  const text = await notice.textContent();
+  check('the 409 message is shown', /Refused: station rts-1 is in state/.test(text), text);
+  await stale.close();
+
+  check('no script errors on the page', pageErrors.length === 0, pageErrors.join('; '));
+} catch (e) {
+  status = 1;
+  console.error(`dashboard_test: ${e.stack ?? e.message}`);
+  if (system) console.error(`service stderr (tail):\n${system.service.stderr().slice(-2000)}`);
+} finally {
+  clearTimeout(overall);
+  if (context) await context.close().catch(() => {});
+  await stopAll();
+  rmSync(profile, {recursive: true, force: true});
+  if (system && status === 0) system.cleanup();
+  else if (system) console.error(`logs kept in ${system.work}`);
+}
+const passed = results.filter((r) => r.ok).length;
+// An error outside a check (a timeout, a crash) counts as one more failure.
+const failed = results.length - passed + (status && passed === results.length ? 1 : 0);
+console.log(`dashboard_test: ${((Date.now() - started) / 1000).toFixed(1)} s`);
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(status);
