@@ -18,13 +18,12 @@ const impl = read('service/station/state_machine.cpp');
 
 function enumMembers(name) {
   const body = new RegExp(`enum class ${name}[^{]*\\{([^}]*)\\}`).exec(header)[1];
-  return body
-    .split('\n')
-    .map((l) => l.replace(/\/\/.*$/, '').trim())
-    .join(' ')
-    .split(',')
-    .map((s) => s.trim())
-    .filter(Boolean);
+  return body.split('\n')
+      .map((l) => l.replace(/\/\/.*$/, '').trim())
+      .join(' ')
+      .split(',')
+      .map((s) => s.trim())
+      .filter(Boolean);
 }
 
 function stringArray(name) {
@@ -41,11 +40,12 @@ const instructions = events.slice(0, events.indexOf('reset') + 1);
 const apiName = (member) => eventNames[events.indexOf(member)];
 const stateName = (member) => stateNames[states.indexOf(member)];
 
-const rows = [...impl.matchAll(/transition_row\{s::(\w+), e::(\w+), s::(\w+)\}/g)].map((m) => ({
-  from: stateName(m[1]),
-  event: m[2],
-  to: stateName(m[3]),
-}));
+const rows = [...impl.matchAll(/transition_row\{s::(\w+), e::(\w+), s::(\w+)\}/g)].map(
+    (m) => ({
+      from: stateName(m[1]),
+      event: m[2],
+      to: stateName(m[3]),
+    }));
 
 test('the C++ source was read', () => {
   assert.equal(states.length, stateNames.length);
@@ -54,16 +54,15 @@ test('the C++ source was read', () => {
   assert.ok(rows.every((r) => r.from && r.to), 'every row names known states');
 });
 
-test('the page knows every state, in the same order', () => {
-  assert.deepEqual([...page.STATES], stateNames);
-});
+test(
+    'the page knows every state, in the same order',
+    () => { assert.deepEqual([...page.STATES], stateNames); });
 
 test('each state offers exactly the instructions of the transition table', () => {
   for (const state of stateNames) {
-    const expected = rows
-      .filter((r) => r.from === state && instructions.includes(r.event))
-      .map((r) => `${apiName(r.event)} -> ${r.to}`)
-      .sort();
+    const expected = rows.filter((r) => r.from === state && instructions.includes(r.event))
+                         .map((r) => `${apiName(r.event)} -> ${r.to}`)
+                         .sort();
     const shown = page.INSTRUCTIONS[state].map(([c, next]) => `${c} -> ${next}`).sort();
     assert.deepEqual(shown, expected, `state ${state}`);
   }

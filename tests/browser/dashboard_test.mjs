@@ -6,6 +6,7 @@
 import {mkdirSync, mkdtempSync, rmSync, statSync} from 'node:fs';
 import {join, resolve} from 'node:path';
 import {parseArgs} from 'node:util';
+
 import {call, startSystem, stopAll, until} from './harness.mjs';
 
 const {values: args} = parseArgs({
@@ -18,7 +19,8 @@ const {values: args} = parseArgs({
   },
 });
 if (!args.gyrorts || !args.sim) {
-  console.error('usage: node dashboard_test.mjs --gyrorts BIN --sim BIN [--source DIR] [--out DIR]');
+  console.error(
+      'usage: node dashboard_test.mjs --gyrorts BIN --sim BIN [--source DIR] [--out DIR]');
   process.exit(2);
 }
 
@@ -26,7 +28,8 @@ let chromium;
 try {
   ({chromium} = await import('playwright-core'));
 } catch {
-  console.error('playwright-core is not installed: run scripts/bootstrap (npm ci in tests/browser)');
+  console.error(
+      'playwright-core is not installed: run scripts/bootstrap (npm ci in tests/browser)');
   process.exit(1);
 }
 
@@ -48,17 +51,17 @@ function check(name, ok, detail = '') {
 
 const card = (page) => page.locator(`.station-card[data-station="${STATION}"]`);
 const badgeState = (page) => card(page).locator('[data-role="state"]').getAttribute('data-state');
-const fixCount = async (page) => Number(await card(page).locator('[data-role="fix-count"]').getAttribute('data-count'));
+const fixCount = async (page) =>
+    Number(await card(page).locator('[data-role="fix-count"]').getAttribute('data-count'));
 const marker = (page) => page.locator(`#plan .target-marker[data-station="${STATION}"]`).last();
-const trail = (page) =>
-  page.evaluate(() => {
-    const paths = [...document.querySelectorAll('#plan path.trail')];
-    return {
-      points: paths.reduce((n, p) => n + Number(p.dataset.points), 0),
-      first: Math.min(...paths.map((p) => Number(p.dataset.firstSeq))),
-      keys: paths.map((p) => p.dataset.key),
-    };
-  });
+const trail = (page) => page.evaluate(() => {
+  const paths = [...document.querySelectorAll('#plan path.trail')];
+  return {
+    points: paths.reduce((n, p) => n + Number(p.dataset.points), 0),
+    first: Math.min(...paths.map((p) => Number(p.dataset.firstSeq))),
+    keys: paths.map((p) => p.dataset.key),
+  };
+});
 
 mkdirSync(args.out, {recursive: true});
 const profile = mkdtempSync(join(args.out, 'chromium-profile-'));
@@ -79,8 +82,10 @@ try {
   context = await chromium.launchPersistentContext(profile, {
     executablePath: args.chromium,
     headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    args: [
+      '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'
+    ],
     viewport: {width: 1500, height: 900},
   });
   const page = context.pages()[0] ?? (await context.newPage());
@@ -94,10 +99,14 @@ try {
   await page.waitForSelector('body[data-ready="true"]', {timeout: 30000});
   check('page loads', (await page.title()).includes('gyrorts'));
   check('token removed from the URL', !page.url().includes('access_token'), page.url());
-  check('token kept in sessionStorage', (await page.evaluate(() => sessionStorage.getItem('gyrorts.token'))) === OPERATOR);
+  check(
+      'token kept in sessionStorage',
+      (await page.evaluate(() => sessionStorage.getItem('gyrorts.token'))) === OPERATOR);
   check('operator role recognised', (await page.locator('#role').textContent()) === 'operator');
   const eventsStatus = await page.locator('[data-role="events-status"]').textContent();
-  check('no database: the event history says so', /database is away/.test(eventsStatus), eventsStatus);
+  check(
+      'no database: the event history says so', /database is away/.test(eventsStatus),
+      eventsStatus);
 
   // 2. A state change shows: the service starts with the station set up by the automatic mode,
   // so the page sees it move (levelling, orienting, ...) until it is tracking.
@@ -107,24 +116,39 @@ try {
     return seen.has('tracking');
   }, {timeoutMs: 120000, everyMs: 100});
   check('state changes show', seen.size >= 2, [...seen].join(' -> '));
-  await until('a "tracking" row in the event log', async () =>
-    (await page.locator('#events tbody tr').allTextContents()).some((t) => t.includes('tracking')));
+  await until(
+      'a "tracking" row in the event log',
+      async () => (await page.locator('#events tbody tr').allTextContents())
+                      .some((t) => t.includes('tracking')));
   check('the event log shows the change to tracking', true);
 
   // 3. Fixes arrive and move the target marker.
-  await until('a target marker', async () => (await page.locator('#plan .target-marker').count()) > 0);
-  const before = {count: await fixCount(page), seq: Number(await marker(page).getAttribute('data-seq')),
-    n: await marker(page).getAttribute('data-northing'), e: await marker(page).getAttribute('data-easting')};
+  await until(
+      'a target marker', async () => (await page.locator('#plan .target-marker').count()) > 0);
+  const before = {
+    count: await fixCount(page),
+    seq: Number(await marker(page).getAttribute('data-seq')),
+    n: await marker(page).getAttribute('data-northing'),
+    e: await marker(page).getAttribute('data-easting')
+  };
   await until('more fixes', async () => (await fixCount(page)) >= before.count + 6);
-  const after = {count: await fixCount(page), seq: Number(await marker(page).getAttribute('data-seq')),
-    n: await marker(page).getAttribute('data-northing'), e: await marker(page).getAttribute('data-easting')};
+  const after = {
+    count: await fixCount(page),
+    seq: Number(await marker(page).getAttribute('data-seq')),
+    n: await marker(page).getAttribute('data-northing'),
+    e: await marker(page).getAttribute('data-easting')
+  };
   check('the fix counter grows', after.count > before.count, `${before.count} -> ${after.count}`);
   check('the marker takes newer fixes', after.seq > before.seq, `#${before.seq} -> #${after.seq}`);
-  check('the marker moves', after.n !== before.n || after.e !== before.e, `N ${before.n} -> ${after.n}`);
+  check(
+      'the marker moves', after.n !== before.n || after.e !== before.e,
+      `N ${before.n} -> ${after.n}`);
   const server = (await call(system.base, 'GET', `/api/v1/stations/${STATION}`, OPERATOR)).body;
-  const shown = Number((await card(page).locator('[data-field="fix-northing"]').textContent()).replace(/[^\d.]/g, ''));
-  check('the last fix shown is the station\'s', Math.abs(shown - server.last_fix.northing) < 0.5,
-    `${shown} vs ${server.last_fix.northing}`);
+  const shown = Number((await card(page).locator('[data-field="fix-northing"]').textContent())
+                           .replace(/[^\d.]/g, ''));
+  check(
+      'the last fix shown is the station\'s', Math.abs(shown - server.last_fix.northing) < 0.5,
+      `${shown} vs ${server.last_fix.northing}`);
   const rate = Number.parseFloat(await card(page).locator('[data-role="rate"]').textContent());
   check('the fix rate is shown', rate > 0, `${rate} Hz`);
   await page.waitForTimeout(1500);  // let the trail and the ellipses grow a little for the picture
@@ -134,16 +158,24 @@ try {
 
   // 4. An operator command from the page: manual, then stop -> set_up.
   await card(page).locator('button[data-command="manual"]').click();
-  await until('manual mode on the page', async () =>
-    (await card(page).locator('.mode-badge').textContent()) === 'manual');
+  await until(
+      'manual mode on the page',
+      async () => (await card(page).locator('.mode-badge').textContent()) === 'manual');
   await card(page).locator('button[data-command="stop"]').click();
   await until('set_up on the page', async () => (await badgeState(page)) === 'set_up');
   const confirmed = (await call(system.base, 'GET', `/api/v1/stations/${STATION}`, OPERATOR)).body;
-  check('stop from the page: the station is set up', confirmed.state === 'set_up' && confirmed.automatic === false,
-    `${confirmed.state}, automatic ${confirmed.automatic}`);
-  const buttons = await card(page).locator('button.cmd').evaluateAll((bs) => bs.map((b) => b.dataset.command));
-  check('set_up offers its instructions', ['search_target', 'search_control_point', 'moved', 'reset', 'auto']
-    .every((c) => buttons.includes(c)) && !buttons.includes('stop'), buttons.join(' '));
+  check(
+      'stop from the page: the station is set up',
+      confirmed.state === 'set_up' && confirmed.automatic === false,
+      `${confirmed.state}, automatic ${confirmed.automatic}`);
+  const buttons =
+      await card(page).locator('button.cmd').evaluateAll((bs) => bs.map((b) => b.dataset.command));
+  check(
+      'set_up offers its instructions',
+      ['search_target', 'search_control_point', 'moved', 'reset',
+       'auto'].every((c) => buttons.includes(c)) &&
+          !buttons.includes('stop'),
+      buttons.join(' '));
 
   // 5. A reload resumes the trail (no fixes arrive in set_up: only `since` can bring it back).
   await page.waitForTimeout(1200);  // the page saves its stream position every second
@@ -155,9 +187,14 @@ try {
     const t = await trail(page);
     return t.points >= beforeReload.points ? t : null;
   }, {timeoutMs: 15000});
-  check('the reload resumes the trail', afterReload.points >= beforeReload.points && afterReload.first <= beforeReload.first,
-    `${beforeReload.points} points from #${beforeReload.first} -> ${afterReload.points} from #${afterReload.first}`);
-  check('still signed in after the reload', (await page.locator('#role').textContent()) === 'operator');
+  check(
+      'the reload resumes the trail',
+      afterReload.points >= beforeReload.points && afterReload.first <= beforeReload.first,
+      `${beforeReload.points} points from #${beforeReload.first} -> ${afterReload.points} from #${
+          afterReload.first}`);
+  check(
+      'still signed in after the reload',
+      (await page.locator('#role').textContent()) === 'operator');
 
   // 6. A refused command shows the server's 409 message. A second page whose stream loses the
   // state messages keeps showing set_up while the station moves on (search_target over REST).
@@ -171,19 +208,25 @@ try {
   // sessionStorage belongs to one tab: a new tab without the token is asked to sign in.
   await stale.goto(`${system.base}/`);
   await stale.waitForSelector('#signin:not([hidden])', {timeout: 30000});
-  check('a new tab without a token asks for one', /needs a token/.test(await stale.locator('#signin-message').textContent()));
+  check(
+      'a new tab without a token asks for one',
+      /needs a token/.test(await stale.locator('#signin-message').textContent()));
   await stale.fill('#token', OPERATOR);
   await stale.click('#signin button[type="submit"]');
   await stale.waitForSelector('body[data-ready="true"]', {timeout: 30000});
-  check('signed in from the sign-in field', (await stale.locator('#role').textContent()) === 'operator');
+  check(
+      'signed in from the sign-in field',
+      (await stale.locator('#role').textContent()) === 'operator');
   check('set_up shown on the second page', (await badgeState(stale)) === 'set_up');
   const target = confirmed.target ?? '508-1';
-  const moved = await call(system.base, 'POST', `/api/v1/stations/${STATION}/commands`, OPERATOR,
-    {command: 'search_target', target});
+  const moved = await call(
+      system.base, 'POST', `/api/v1/stations/${STATION}/commands`, OPERATOR,
+      {command: 'search_target', target});
   check('search_target over REST', moved.status === 200, JSON.stringify(moved.body));
   await card(stale).locator('button[data-command="search_control_point"]').click();
   const notice = card(stale).locator('[data-role="notice"]');
-  await until('the refusal on the page', async () => (await notice.getAttribute('data-kind')) === 'error');
+  await until(
+      'the refusal on the page', async () => (await notice.getAttribute('data-kind')) === 'error');
   const text = await notice.textContent();
   check('the 409 message is shown', /Refused: station rts-1 is in state/.test(text), text);
   await stale.close();
@@ -198,8 +241,10 @@ try {
   if (context) await context.close().catch(() => {});
   await stopAll();
   rmSync(profile, {recursive: true, force: true});
-  if (system && status === 0) system.cleanup();
-  else if (system) console.error(`logs kept in ${system.work}`);
+  if (system && status === 0)
+    system.cleanup();
+  else if (system)
+    console.error(`logs kept in ${system.work}`);
 }
 const passed = results.filter((r) => r.ok).length;
 // An error outside a check (a timeout, a crash) counts as one more failure.

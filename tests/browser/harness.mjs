@@ -50,7 +50,8 @@ for (const sig of ['SIGINT', 'SIGTERM', 'SIGHUP']) {
 // Spawns `file args` in `cwd`, keeps its stdout/stderr in `logDir/<name>.{out,err}` when it
 // ends; `line` resolves with the first line (of either stream) matching `ready`, or rejects.
 export function start(name, file, args, {cwd, env, ready, timeoutMs, logDir}) {
-  const child = spawn(file, args, {cwd, env: {...process.env, ...env}, stdio: ['ignore', 'pipe', 'pipe']});
+  const child =
+      spawn(file, args, {cwd, env: {...process.env, ...env}, stdio: ['ignore', 'pipe', 'pipe']});
   children.add(child);
   let out = '';
   let err = '';
@@ -69,7 +70,10 @@ export function start(name, file, args, {cwd, env, ready, timeoutMs, logDir}) {
     }
   });
   const line = new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error(`${name}: no start line in ${timeoutMs} ms; stderr: ${err.slice(-800)}`)), timeoutMs);
+    const timer = setTimeout(
+        () => reject(
+            new Error(`${name}: no start line in ${timeoutMs} ms; stderr: ${err.slice(-800)}`)),
+        timeoutMs);
     let pending = '';
     let done = false;
     // The start line may come on either stream (a program logs on stderr, answers on stdout).
@@ -95,7 +99,8 @@ export function start(name, file, args, {cwd, env, ready, timeoutMs, logDir}) {
     });
     child.once('exit', (code, signal) => {
       clearTimeout(timer);
-      reject(new Error(`${name} exited (${code ?? signal}) before it was ready; stderr: ${err.slice(-800)}`));
+      reject(new Error(
+          `${name} exited (${code ?? signal}) before it was ready; stderr: ${err.slice(-800)}`));
     });
     child.once('error', (e) => {
       clearTimeout(timer);
@@ -106,20 +111,37 @@ export function start(name, file, args, {cwd, env, ready, timeoutMs, logDir}) {
 }
 
 // Starts the simulator with `scene` and the service with `config`, both on port 0.
-export async function startSystem({gyrorts, sim, scene, config, dashboardDir, outDir, timeoutMs = 60000}) {
+export async function startSystem(
+    {gyrorts, sim, scene, config, dashboardDir, outDir, timeoutMs = 60000}) {
   const work = mkdtempSync(join(outDir, 'run-'));
-  const s = start('gyrorts-sim', sim, ['--scene', scene, '--listen', '127.0.0.1:0', '--control', '127.0.0.1:0'], {
-    cwd: work, ready: /^\s*(\{.*"geocom_port".*\})\s*$/, timeoutMs, logDir: work,
-  });
+  const s = start(
+      'gyrorts-sim', sim, ['--scene', scene, '--listen', '127.0.0.1:0', '--control', '127.0.0.1:0'],
+      {
+        cwd: work,
+        ready: /^\s*(\{.*"geocom_port".*\})\s*$/,
+        timeoutMs,
+        logDir: work,
+      });
   const ports = JSON.parse((await s.line)[1]);
   const station = 'rts-1';
-  const g = start('gyrorts', gyrorts, [
-    'serve', '--config', config, '--listen', '127.0.0.1:0', '--instrument', `${station}=127.0.0.1:${ports.geocom_port}`,
-  ], {
-    cwd: work,  // the config's relative journal_dir lands in this run's folder
-    env: {GYRORTS_DASHBOARD_DIR: dashboardDir},
-    ready: /gyrorts (?:api|serve): listening on (?:http:\/\/)?127\.0\.0\.1:(\d+)/, timeoutMs, logDir: work,
-  });
+  const g = start(
+      'gyrorts', gyrorts,
+      [
+        'serve',
+        '--config',
+        config,
+        '--listen',
+        '127.0.0.1:0',
+        '--instrument',
+        `${station}=127.0.0.1:${ports.geocom_port}`,
+      ],
+      {
+        cwd: work,  // the config's relative journal_dir lands in this run's folder
+        env: {GYRORTS_DASHBOARD_DIR: dashboardDir},
+        ready: /gyrorts (?:api|serve): listening on (?:http:\/\/)?127\.0\.0\.1:(\d+)/,
+        timeoutMs,
+        logDir: work,
+      });
   const port = Number((await g.line)[1]);
   return {
     work,
@@ -135,7 +157,8 @@ export async function startSystem({gyrorts, sim, scene, config, dashboardDir, ou
 export async function call(base, method, path, token, body) {
   const headers = {Authorization: `Bearer ${token}`};
   if (body !== undefined) headers['Content-Type'] = 'application/json';
-  const res = await fetch(base + path, {method, headers, body: body === undefined ? undefined : JSON.stringify(body)});
+  const res = await fetch(
+      base + path, {method, headers, body: body === undefined ? undefined : JSON.stringify(body)});
   const text = await res.text();
   let parsed = text;
   try {
@@ -159,5 +182,6 @@ export async function until(what, probe, {timeoutMs = 30000, everyMs = 200} = {}
     }
     await new Promise((r) => setTimeout(r, everyMs));
   }
-  throw new Error(`timed out after ${timeoutMs} ms waiting for ${what} (last: ${last instanceof Error ? last.message : JSON.stringify(last)})`);
+  throw new Error(`timed out after ${timeoutMs} ms waiting for ${what} (last: ${
+      last instanceof Error ? last.message : JSON.stringify(last)})`);
 }

@@ -7,6 +7,7 @@ import {mkdirSync, mkdtempSync, rmSync} from 'node:fs';
 import {join, resolve} from 'node:path';
 import {parseArgs} from 'node:util';
 import {chromium} from 'playwright-core';
+
 import {startSystem, stopAll} from './harness.mjs';
 
 const {values: args} = parseArgs({
@@ -26,14 +27,21 @@ let system;
 let context;
 try {
   system = await startSystem({
-    gyrorts: args.gyrorts, sim: args.sim, outDir: args.out,
+    gyrorts: args.gyrorts,
+    sim: args.sim,
+    outDir: args.out,
     scene: join(args.source, 'config/scenes/paper-2023.json'),
     config: join(args.source, 'config/paper-2023.json'),
     dashboardDir: join(args.source, 'api/dashboard'),
   });
   context = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium', headless: true, viewport: {width: 1500, height: 900},
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking'],
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    viewport: {width: 1500, height: 900},
+    args: [
+      '--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
+      '--disable-background-networking'
+    ],
   });
   const page = context.pages()[0] ?? (await context.newPage());
   await page.goto(`${system.base}/?access_token=demo-viewer&trail_points=3000&trail=30`);
@@ -49,12 +57,22 @@ try {
     };
     const t0 = Date.now() - 3000 * (1000 / hz);
     const fix = (k, i, t) => ({
-      type: 'fix', station: `bench-${k}`, target: `bench-target-${k}`, seq: i + 1, setup: 1,
-      t: new Date(t).toISOString(), northing: 3787640 + k * 6 + 4 * Math.sin(i / 200),
-      easting: 513200 + (i % 3000) * 0.03, height: 34.6, quality: [],
-      sigma: {northing: 0.004, easting: 0.003, height: 0.002}, velocity: {northing: 0, easting: 0.6, height: 0},
+      type: 'fix',
+      station: `bench-${k}`,
+      target: `bench-target-${k}`,
+      seq: i + 1,
+      setup: 1,
+      t: new Date(t).toISOString(),
+      northing: 3787640 + k * 6 + 4 * Math.sin(i / 200),
+      easting: 513200 + (i % 3000) * 0.03,
+      height: 34.6,
+      quality: [],
+      sigma: {northing: 0.004, easting: 0.003, height: 0.002},
+      velocity: {northing: 0, easting: 0.6, height: 0},
     });
-    for (let k = 0; k < targets; ++k) for (let i = 0; i < 3000; ++i) model.addFix(fix(k, i, t0 + (i * 1000) / hz), Date.now(), false);
+    for (let k = 0; k < targets; ++k)
+      for (let i = 0; i < 3000; ++i)
+        model.addFix(fix(k, i, t0 + (i * 1000) / hz), Date.now(), false);
     renders.length = 0;
     const frames = [];
     let last = performance.now();
@@ -74,9 +92,12 @@ try {
     await new Promise((r) => setTimeout(r, seconds * 1000));
     clearInterval(timer);
     running = false;
-    const q = (a, p) => [...a].sort((x, y) => x - y)[Math.min(a.length - 1, Math.floor(p * a.length))];
+    const q =
+        (a, p) => [...a].sort((x, y) => x - y)[Math.min(a.length - 1, Math.floor(p * a.length))];
     return {
-      fixes: (i - 3000) * targets, points: model.trailPointCount(), renders: renders.length,
+      fixes: (i - 3000) * targets,
+      points: model.trailPointCount(),
+      renders: renders.length,
       render_ms: {p50: q(renders, 0.5), p95: q(renders, 0.95), max: Math.max(...renders)},
       frame_ms: {p50: q(frames, 0.5), p95: q(frames, 0.95), max: Math.max(...frames)},
     };

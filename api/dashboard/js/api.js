@@ -30,7 +30,8 @@ async function request(method, path, body, {timeoutMs = 10000} = {}) {
       signal: controller.signal,
     });
   } catch (e) {
-    throw new ApiError(0, 'network', e.name === 'AbortError' ? 'no answer in time' : 'service unreachable');
+    throw new ApiError(
+        0, 'network', e.name === 'AbortError' ? 'no answer in time' : 'service unreachable');
   } finally {
     clearTimeout(timer);
   }
@@ -55,12 +56,13 @@ export const getHealth = () => request('GET', '/health');
 export const getStations = () => request('GET', '/stations').then((d) => d.stations ?? []);
 export const getStation = (id) => request('GET', `/stations/${encodeURIComponent(id)}`);
 export const getControlPoints = () =>
-  request('GET', '/control_points').then((d) => d.control_points ?? []);
+    request('GET', '/control_points').then((d) => d.control_points ?? []);
 export const getTargets = () => request('GET', '/targets').then((d) => d.targets ?? []);
 export const getEvents = (id, limit = 30) =>
-  request('GET', `/stations/${encodeURIComponent(id)}/events?limit=${limit}`).then(
-    (d) => d.events ?? [],
-  );
+    request('GET', `/stations/${encodeURIComponent(id)}/events?limit=${limit}`)
+        .then(
+            (d) => d.events ?? [],
+        );
 export const getMetrics = () => request('GET', '/metrics');
 
 // POST /stations/{id}/commands; answers {"station", "command", "state"}.
@@ -104,7 +106,8 @@ export function parseMetrics(text) {
     const m = /^([a-zA-Z_:][\w:]*)(\{([^}]*)\})?\s+(\S+)/.exec(line);
     if (!m) continue;
     const labels = {};
-    for (const pair of (m[3] ?? '').matchAll(/(\w+)="((?:[^"\\]|\\.)*)"/g)) labels[pair[1]] = pair[2];
+    for (const pair of (m[3] ?? '').matchAll(/(\w+)="((?:[^"\\]|\\.)*)"/g))
+      labels[pair[1]] = pair[2];
     (out[m[1]] ??= []).push({labels, value: Number(m[4])});
   }
   return out;

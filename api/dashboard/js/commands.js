@@ -133,6 +133,4 @@ export function stateClass(state) {
 }
 
 // "searching_control_point" -> "searching control point".
-export function humanState(state) {
-  return String(state ?? 'unknown').replaceAll('_', ' ');
-}
+export function humanState(state) { return String(state ?? 'unknown').replaceAll('_', ' '); }

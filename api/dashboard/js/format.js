@@ -6,8 +6,10 @@ export function el(tag, attrs = {}, text) {
   const node = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) {
     if (v === undefined || v === null || v === false) continue;
-    if (k === 'class') node.className = v;
-    else node.setAttribute(k, v === true ? '' : String(v));
+    if (k === 'class')
+      node.className = v;
+    else
+      node.setAttribute(k, v === true ? '' : String(v));
   }
   if (text !== undefined) node.textContent = text;
   return node;
@@ -31,13 +33,9 @@ export function coord(v, digits = 3) {
 }
 
 // Metres to millimetres: 0.0035 -> "3.5".
-export function mm(v, digits = 1) {
-  return Number.isFinite(v) ? (v * 1000).toFixed(digits) : '—';
-}
+export function mm(v, digits = 1) { return Number.isFinite(v) ? (v * 1000).toFixed(digits) : '—'; }
 
-export function fixed(v, digits = 1) {
-  return Number.isFinite(v) ? v.toFixed(digits) : '—';
-}
+export function fixed(v, digits = 1) { return Number.isFinite(v) ? v.toFixed(digits) : '—'; }
 
 // Milliseconds as "12 ms", "1.4 s".
 export function duration(ms) {
@@ -73,7 +71,7 @@ export function niceCeil(v) {
 
 // Metres as "50 m", "500 mm", "1.2 km".
 export function length(m) {
-  if (m >= 1000) return `${+(m / 1000).toFixed(2)} km`;
-  if (m >= 1) return `${+m.toFixed(2)} m`;
-  return `${+(m * 1000).toFixed(1)} mm`;
+  if (m >= 1000) return `${+ (m / 1000).toFixed(2)} km`;
+  if (m >= 1) return `${+ m.toFixed(2)} m`;
+  return `${+ (m * 1000).toFixed(1)} mm`;
 }

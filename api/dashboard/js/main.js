@@ -61,7 +61,9 @@ async function load() {
     stations = await api.getStations();
   } catch (e) {
     if (e.status === 401) {
-      showSignIn(session.getToken() ? 'The service refused this token.' : 'This service needs a token to read.');
+      showSignIn(
+          session.getToken() ? 'The service refused this token.' :
+                               'This service needs a token to read.');
       if (session.getToken()) session.setToken('');
     } else {
       $('#plan-status').textContent = `cannot load the stations: ${e.message}`;
@@ -78,8 +80,10 @@ async function load() {
   } catch {
     role = 'anonymous';
   }
-  if (role === 'anonymous') showSignIn('Anonymous reading: sign in to give commands.');
-  else showSignedIn();
+  if (role === 'anonymous')
+    showSignIn('Anonymous reading: sign in to give commands.');
+  else
+    showSignedIn();
   for (const view of stations) startStation(view);
   loadEvents(stations.map((s) => s.id));
   document.body.dataset.ready = 'true';
@@ -117,8 +121,13 @@ function startStation(view) {
     onRewind: () => {
       model.forgetTrails(view.id);
       session.forgetPosition(view.id);
-      model.addEvent({t: new Date().toISOString(), station: view.id, state: s.state, kind: 'event',
-        reason: 'the service started afresh: trail cleared'});
+      model.addEvent({
+        t: new Date().toISOString(),
+        station: view.id,
+        state: s.state,
+        kind: 'event',
+        reason: 'the service started afresh: trail cleared'
+      });
     },
     onStatus: (st) => {
       s.stream = st;
@@ -136,9 +145,11 @@ async function loadEvents(ids) {
   const failed = results.find((r) => r.status === 'rejected');
   if (failed) {
     const e = failed.reason;
-    events.setStatus(e.code === 'db_unavailable'
-      ? 'Event history unavailable: the database is away. Live events below.'
-      : `Event history unavailable: ${e.message}`, 'warn');
+    events.setStatus(
+        e.code === 'db_unavailable' ?
+            'Event history unavailable: the database is away. Live events below.' :
+            `Event history unavailable: ${e.message}`,
+        'warn');
   } else {
     events.setStatus('');
   }
@@ -151,24 +162,24 @@ const refreshTimers = new Map();
 function refreshStation(id) {
   clearTimeout(refreshTimers.get(id));
   refreshTimers.set(id, setTimeout(async () => {
-    try {
-      const view = await api.getStation(id);
-      const stream = streams.get(id);
-      const last = view.last_fix?.seq ?? 0;
-      // A service that started afresh numbers from 1 again (a few fixes of margin: the stream
-      // may be ahead of this answer).
-      if (stream && stream.lastSeq > last + REWIND_MARGIN) {
-        model.forgetTrails(id);
-        session.forgetPosition(id);
-        model.station(id).lastFix = null;
-        stream.resetPosition(0);
-        stream.restart();
-      }
-      model.setStationView(view);
-    } catch {
-      // the health pill already says the service is away
-    }
-  }, 250));
+                      try {
+                        const view = await api.getStation(id);
+                        const stream = streams.get(id);
+                        const last = view.last_fix?.seq ?? 0;
+                        // A service that started afresh numbers from 1 again (a few fixes of
+                        // margin: the stream may be ahead of this answer).
+                        if (stream && stream.lastSeq > last + REWIND_MARGIN) {
+                          model.forgetTrails(id);
+                          session.forgetPosition(id);
+                          model.station(id).lastFix = null;
+                          stream.resetPosition(0);
+                          stream.restart();
+                        }
+                        model.setStationView(view);
+                      } catch {
+                        // the health pill already says the service is away
+                      }
+                    }, 250));
 }
 
 // --- commands --------------------------------------------------------------------------------
@@ -200,8 +211,10 @@ async function pollHealth() {
     const h = await api.getHealth();
     model.health = h;
     setPill($('#service'), 'service reachable', 'ok');
-    setPill($('#database'), h.database.up ? 'database up' : `database away (queue ${h.database.queue_depth})`,
-      h.database.up ? 'ok' : 'warn');
+    setPill(
+        $('#database'),
+        h.database.up ? 'database up' : `database away (queue ${h.database.queue_depth})`,
+        h.database.up ? 'ok' : 'warn');
   } catch (e) {
     model.health = null;
     setPill($('#service'), `service unreachable (${e.message})`, 'error');
@@ -231,7 +244,8 @@ async function pollMetrics() {
 function savePositions() {
   for (const [id, stream] of streams) {
     if (!stream.lastSeq) continue;
-    session.savePosition(id, {last: stream.lastSeq, from: model.trailFromSeq(id) || stream.lastSeq});
+    session.savePosition(
+        id, {last: stream.lastSeq, from: model.trailFromSeq(id) || stream.lastSeq});
   }
 }
 
@@ -241,8 +255,9 @@ function renderHeader() {
   const live = phases.filter((p) => p === 'live').length;
   const kind = !phases.length ? 'info' : live === phases.length ? 'ok' : live ? 'warn' : 'error';
   setPill($('#streams'), `streams ${live}/${phases.length} live`, kind);
-  $('#latency').textContent = Number.isFinite(model.publishLatency)
-    ? `publish latency ${duration(model.publishLatency * 1000)}` : 'publish latency —';
+  $('#latency').textContent = Number.isFinite(model.publishLatency) ?
+      `publish latency ${duration(model.publishLatency * 1000)}` :
+      'publish latency —';
   const n = model.trailPointCount();
   const info = $('#trail-info');
   info.textContent = `trail ${opts.trailMinutes} min · ${n} points`;
@@ -256,7 +271,8 @@ function frame() {
     plan.render();
     model.dirty.plan = false;
   }
-  for (const id of model.dirty.stations) cards.get(id)?.update(model.station(id), model, role, targets, now);
+  for (const id of model.dirty.stations)
+    cards.get(id)?.update(model.station(id), model, role, targets, now);
   if (model.dirty.stations.size) model.dirty.header = true;
   model.dirty.stations.clear();
   if (model.dirty.events) {

@@ -2,15 +2,13 @@
 // changed since the last frame; the stream and REST callbacks write here, the renderer reads.
 
 const RATE_WINDOW_MS = 10000;  // fix rate over the last 10 s of measurement epochs
-const STALE_MS = 3000;  // no fix for this long: the rate shows 0
+const STALE_MS = 3000;         // no fix for this long: the rate shows 0
 const EVENT_CAP = 200;
 const LATENCY_SAMPLES = 40;
 
 export const PALETTE = ['#38bdf8', '#f59e0b', '#a78bfa', '#34d399', '#f472b6', '#facc15'];
 
-export function trailKey(station, target) {
-  return `${station}/${target}`;
-}
+export function trailKey(station, target) { return `${station}/${target}`; }
 
 function median(values) {
   if (!values.length) return NaN;
@@ -59,9 +57,7 @@ export class Model {
     return s;
   }
 
-  markStation(id) {
-    this.dirty.stations.add(id);
-  }
+  markStation(id) { this.dirty.stations.add(id); }
 
   setStationView(view) {
     const s = this.station(view.id);
@@ -70,7 +66,8 @@ export class Model {
     s.target = view.target ?? null;
     s.setup = view.setup ?? null;
     s.instrument = view.instrument ?? null;
-    if (view.last_fix && (!s.lastFix || view.last_fix.seq > s.lastFix.seq)) s.lastFix = view.last_fix;
+    if (view.last_fix && (!s.lastFix || view.last_fix.seq > s.lastFix.seq))
+      s.lastFix = view.last_fix;
     this.markStation(s.id);
     this.dirty.plan = true;
     this.dirty.header = true;
@@ -131,7 +128,8 @@ export class Model {
 
   // Drops every trail of a station (the service started afresh).
   forgetTrails(station) {
-    for (const [key, trail] of this.trails) if (trail.station === station) this.trails.delete(key);
+    for (const [key, trail] of this.trails)
+      if (trail.station === station) this.trails.delete(key);
     this.dirty.plan = true;
   }
 
@@ -167,7 +165,12 @@ export class Model {
       if (reason.length > prev.reason.length) prev.reason = reason;
       this.dirty.events = true;
     } else {
-      this.addEvent({...msg, reason, from: changed ? before : undefined, kind: changed ? 'state_change' : 'event'});
+      this.addEvent({
+        ...msg,
+        reason,
+        from: changed ? before : undefined,
+        kind: changed ? 'state_change' : 'event'
+      });
     }
     this.markStation(s.id);
     this.dirty.plan = true;
@@ -187,7 +190,5 @@ export class Model {
     return span > 0 ? ((s.epochs.length - 1) * 1000) / span : 0;
   }
 
-  pageLatency(s) {
-    return median(s.latencies);
-  }
+  pageLatency(s) { return median(s.latencies); }
 }

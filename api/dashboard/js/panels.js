@@ -82,12 +82,18 @@ export class StationCard {
 
     const su = s.setup;
     this.f.method.textContent = su ? su.method.replace('_', ' ') : 'not set up';
-    this.f.quality.textContent = su ? `${su.quality ?? '—'}${Number.isFinite(su.sigma0) ? ` · σ₀ ${fixed(su.sigma0, 2)}` : ''}` : '—';
+    this.f.quality.textContent = su ?
+        `${su.quality ?? '—'}${Number.isFinite(su.sigma0) ? ` · σ₀ ${fixed(su.sigma0, 2)}` : ''}` :
+                                                            '—';
     this.f.quality.className = su && su.quality && su.quality !== 'ok' ? 'warn' : '';
-    this.f.sigma.textContent = su?.sigma ? `${mm(su.sigma.northing)} / ${mm(su.sigma.easting)} / ${mm(su.sigma.height)} mm` : '—';
-    this.f.omega.textContent = Number.isFinite(su?.sigma?.omega_arcsec) ? `${fixed(su.sigma.omega_arcsec, 1)}″` : '—';
+    this.f.sigma.textContent = su?.sigma ?
+        `${mm(su.sigma.northing)} / ${mm(su.sigma.easting)} / ${mm(su.sigma.height)} mm` :
+        '—';
+    this.f.omega.textContent =
+        Number.isFinite(su?.sigma?.omega_arcsec) ? `${fixed(su.sigma.omega_arcsec, 1)}″` : '—';
     this.f.position.textContent = su ? `N ${coord(su.northing)}  E ${coord(su.easting)}` : '—';
-    this.f.instrument.textContent = s.instrument ? `${s.instrument.name} #${s.instrument.serial}` : '—';
+    this.f.instrument.textContent =
+        s.instrument ? `${s.instrument.name} #${s.instrument.serial}` : '—';
 
     const fx = s.lastFix;
     this.f.target.textContent = fx ? `${fx.target}  #${fx.seq}` : '—';
@@ -95,7 +101,9 @@ export class StationCard {
     this.f.northing.textContent = fx ? `${coord(fx.northing)} m` : '—';
     this.f.easting.textContent = fx ? `${coord(fx.easting)} m` : '—';
     this.f.height.textContent = fx ? `${coord(fx.height)} m` : '—';
-    this.f.fixSigma.textContent = fx?.sigma ? `${mm(fx.sigma.northing)} / ${mm(fx.sigma.easting)} / ${mm(fx.sigma.height)} mm` : '—';
+    this.f.fixSigma.textContent = fx?.sigma ?
+        `${mm(fx.sigma.northing)} / ${mm(fx.sigma.easting)} / ${mm(fx.sigma.height)} mm` :
+        '—';
     const v = fx?.velocity;
     this.f.speed.textContent = v ? `${mm(Math.hypot(v.northing, v.easting))} mm/s` : '—';
     this.f.flags.textContent = fx ? (fx.quality?.length ? fx.quality.join(', ') : 'clean') : '—';
@@ -131,28 +139,37 @@ export class StationCard {
   }
 
   updateCommands(s, role, targets) {
-    const key = `${role}|${s.state}|${s.automatic}|${s.busy}|${this.armed ?? ''}|${targets.join(',')}`;
+    const key =
+        `${role}|${s.state}|${s.automatic}|${s.busy}|${this.armed ?? ''}|${targets.join(',')}`;
     if (key === this.commandsKey) return;
     this.commandsKey = key;
     this.commands.replaceChildren();
     if (role !== 'operator') {
-      this.commands.appendChild(el('p', {class: 'hint'},
-        role === 'viewer' ? 'Viewer token: commands need an operator token.' : 'Sign in as an operator to give commands.'));
+      this.commands.appendChild(
+          el('p', {class: 'hint'},
+             role === 'viewer' ? 'Viewer token: commands need an operator token.' :
+                                 'Sign in as an operator to give commands.'));
       return;
     }
     let select = null;
     for (const {command, next} of validCommands(s.state, s.automatic)) {
       const armed = this.armed === command;
-      const b = el('button', {
-        type: 'button', class: `cmd${DESTRUCTIVE.has(command) ? ' danger' : ''}${armed ? ' armed' : ''}`,
-        'data-command': command, disabled: s.busy,
-        title: `${DESCRIPTIONS[command] ?? command}${next !== s.state ? ` → ${humanState(next)}` : ''}`,
-      }, armed ? `confirm ${command}` : command.replaceAll('_', ' '));
+      const b =
+          el('button', {
+            type: 'button',
+            class: `cmd${DESTRUCTIVE.has(command) ? ' danger' : ''}${armed ? ' armed' : ''}`,
+            'data-command': command,
+            disabled: s.busy,
+            title: `${DESCRIPTIONS[command] ?? command}${
+                next !== s.state ? ` → ${humanState(next)}` : ''}`,
+          },
+             armed ? `confirm ${command}` : command.replaceAll('_', ' '));
       b.addEventListener('click', () => this.click(command, select));
       this.commands.appendChild(b);
       if (command === 'search_target' && targets.length) {
         select = el('select', {class: 'target-select', 'aria-label': 'target to search'});
-        for (const t of targets) select.appendChild(el('option', {value: t, selected: t === s.target}, t));
+        for (const t of targets)
+          select.appendChild(el('option', {value: t, selected: t === s.target}, t));
         this.commands.appendChild(select);
       }
     }
@@ -167,7 +184,8 @@ export class StationCard {
         this.armed = null;
         this.commandsKey = '';
       }, 4000);
-      this.showNotice(`Click "confirm ${command}" to ${DESCRIPTIONS[command].toLowerCase()}.`, 'info');
+      this.showNotice(
+          `Click "confirm ${command}" to ${DESCRIPTIONS[command].toLowerCase()}.`, 'info');
       return;
     }
     this.armed = null;
@@ -200,14 +218,18 @@ export class EventLog {
       const tr = el('tr', {class: `ev-${e.kind ?? 'event'}`});
       tr.appendChild(el('td', {class: 'mono'}, clock(e.t)));
       tr.appendChild(el('td', {}, e.station));
-      const change = e.from && e.from !== e.state ? `${humanState(e.from)} → ${humanState(e.state)}` : humanState(e.state);
+      const change = e.from && e.from !== e.state ?
+          `${humanState(e.from)} → ${humanState(e.state)}` :
+          humanState(e.state);
       tr.appendChild(el('td', {class: `st state-${stateClass(e.state)}`}, change));
-      tr.appendChild(el('td', {class: 'reason'}, `${e.reason ?? ''}${e.role ? ` (${e.role})` : ''}`));
+      tr.appendChild(
+          el('td', {class: 'reason'}, `${e.reason ?? ''}${e.role ? ` (${e.role})` : ''}`));
       return tr;
     });
     if (!rows.length) {
       const tr = el('tr', {class: 'ev-empty'});
-      tr.appendChild(el('td', {colspan: 4, class: 'hint'}, 'No station events since the page was loaded.'));
+      tr.appendChild(
+          el('td', {colspan: 4, class: 'hint'}, 'No station events since the page was loaded.'));
       rows.push(tr);
     }
     this.body.replaceChildren(...rows);

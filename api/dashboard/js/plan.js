@@ -5,7 +5,7 @@
 import {coord, length, niceCeil, niceFloor, svg} from './format.js';
 
 const MIN_SPAN_M = 20;
-const ELLIPSE_PX = 16;  // the largest sigma of the latest fixes is drawn about this big
+const ELLIPSE_PX = 16;      // the largest sigma of the latest fixes is drawn about this big
 const TRAIL_ELLIPSES = 24;  // faint ellipses along each trail at most
 
 export class PlanView {
@@ -20,7 +20,9 @@ export class PlanView {
     this.width = 800;
     this.height = 500;
     this.layers = {};
-    for (const name of ['grid', 'regions', 'statics', 'sight', 'trails', 'ellipses', 'markers', 'overlay']) {
+    for (const name
+             of ['grid', 'regions', 'statics', 'sight', 'trails', 'ellipses', 'markers',
+                 'overlay']) {
       this.layers[name] = svg('g', {class: `layer-${name}`});
       root.appendChild(this.layers[name]);
     }
@@ -39,13 +41,9 @@ export class PlanView {
     this.root.setAttribute('viewBox', `0 0 ${this.width} ${this.height}`);
   }
 
-  x(e) {
-    return this.width / 2 + (e - this.view.e) * this.view.scale;
-  }
+  x(e) { return this.width / 2 + (e - this.view.e) * this.view.scale; }
 
-  y(n) {
-    return this.height / 2 - (n - this.view.n) * this.view.scale;
-  }
+  y(n) { return this.height / 2 - (n - this.view.n) * this.view.scale; }
 
   // Everything that should be in view: [minE, minN, maxE, maxN] or null.
   bounds() {
@@ -65,7 +63,8 @@ export class PlanView {
       }
       if (t.expected) add(t.expected.easting, t.expected.northing);
     }
-    for (const s of this.model.stations.values()) if (s.setup) add(s.setup.easting, s.setup.northing);
+    for (const s of this.model.stations.values())
+      if (s.setup) add(s.setup.easting, s.setup.northing);
     for (const trail of this.model.trails.values()) {
       const p = trail.points[trail.points.length - 1];
       if (p) add(p.e, p.n);
@@ -91,12 +90,11 @@ export class PlanView {
     const b = this.bounds();
     if (!b) return;
     const margin = 40;
-    const inside =
-      this.x(b[0]) > margin && this.x(b[2]) < this.width - margin &&
-      this.y(b[3]) > margin && this.y(b[1]) < this.height - margin;
+    const inside = this.x(b[0]) > margin && this.x(b[2]) < this.width - margin &&
+        this.y(b[3]) > margin && this.y(b[1]) < this.height - margin;
     const used = Math.max(
-      ((b[2] - b[0]) * this.view.scale) / this.width,
-      ((b[3] - b[1]) * this.view.scale) / this.height,
+        ((b[2] - b[0]) * this.view.scale) / this.width,
+        ((b[3] - b[1]) * this.view.scale) / this.height,
     );
     if (!inside || used < 0.45) this.fit();
   }
@@ -105,7 +103,11 @@ export class PlanView {
     const e = this.view.e + (px - this.width / 2) / this.view.scale;
     const n = this.view.n - (py - this.height / 2) / this.view.scale;
     const scale = Math.min(5000, Math.max(0.01, this.view.scale * factor));
-    this.view = {scale, e: e - (px - this.width / 2) / scale, n: n + (py - this.height / 2) / scale};
+    this.view = {
+      scale,
+      e: e - (px - this.width / 2) / scale,
+      n: n + (py - this.height / 2) / scale
+    };
     this.auto = false;
     this.model.dirty.plan = true;
   }
@@ -183,7 +185,8 @@ export class PlanView {
       const x = this.x(e);
       g.appendChild(svg('line', {x1: x, y1: 0, x2: x, y2: this.height, class: 'grid-line'}));
       if (x > 24 && x < this.width - 70) {
-        g.appendChild(svg('text', {x: x + 3, y: this.height - 6, class: 'grid-label'}, `E ${coord(e, 0)}`));
+        g.appendChild(
+            svg('text', {x: x + 3, y: this.height - 6, class: 'grid-label'}, `E ${coord(e, 0)}`));
       }
     }
     for (let n = Math.ceil(n0 / step) * step; n <= n1; n += step) {
@@ -191,7 +194,9 @@ export class PlanView {
       g.appendChild(svg('line', {x1: 0, y1: y, x2: this.width, y2: y, class: 'grid-line'}));
       if (y > 80 && y < this.height - 24) {
         // Along the left edge, reading upwards, as on a map sheet.
-        g.appendChild(svg('text', {x: 12, y: y - 3, class: 'grid-label', transform: `rotate(-90 12 ${y - 3})`}, `N ${coord(n, 0)}`));
+        g.appendChild(svg(
+            'text', {x: 12, y: y - 3, class: 'grid-label', transform: `rotate(-90 12 ${y - 3})`},
+            `N ${coord(n, 0)}`));
       }
     }
   }
@@ -203,7 +208,8 @@ export class PlanView {
     regions.replaceChildren();
     statics.replaceChildren();
     sight.replaceChildren();
-    const measured = new Set([...this.model.trails.values()].filter((t) => t.points.length).map((t) => t.target));
+    const measured = new Set(
+        [...this.model.trails.values()].filter((t) => t.points.length).map((t) => t.target));
     for (const t of this.model.targets.values()) {
       const r = t.region;
       if (r) {
@@ -217,24 +223,37 @@ export class PlanView {
         } else {
           // The corridor: a band of half_width either side of the line from -> to.
           const ox = (-(y2 - y1) / len) * hw, oy = ((x2 - x1) / len) * hw;
-          const pts = [[x1 + ox, y1 + oy], [x2 + ox, y2 + oy], [x2 - ox, y2 - oy], [x1 - ox, y1 - oy]];
-          node = svg('polygon', {points: pts.map((p) => p.map((v) => v.toFixed(1)).join(',')).join(' '), class: 'region'});
+          const pts =
+              [[x1 + ox, y1 + oy], [x2 + ox, y2 + oy], [x2 - ox, y2 - oy], [x1 - ox, y1 - oy]];
+          node = svg('polygon', {
+            points: pts.map((p) => p.map((v) => v.toFixed(1)).join(',')).join(' '),
+            class: 'region'
+          });
           regions.appendChild(svg('line', {x1, y1, x2, y2, class: 'corridor-axis'}));
         }
-        node.appendChild(svg('title', {}, `search corridor of ${t.id} (half width ${r.half_width} m)`));
+        node.appendChild(
+            svg('title', {}, `search corridor of ${t.id} (half width ${r.half_width} m)`));
         regions.appendChild(node);
       }
       if (t.expected) {
         const x = this.x(t.expected.easting), y = this.y(t.expected.northing);
-        statics.appendChild(svg('path', {d: `M${x - 5},${y}h10M${x},${y - 5}v10`, class: 'expected'}));
+        statics.appendChild(
+            svg('path', {d: `M${x - 5},${y}h10M${x},${y - 5}v10`, class: 'expected'}));
         // A target with a trail is named at its marker.
-        if (!measured.has(t.id)) statics.appendChild(svg('text', {x: x + 7, y: y + 14, class: 'label dim'}, t.id));
+        if (!measured.has(t.id))
+          statics.appendChild(svg('text', {x: x + 7, y: y + 14, class: 'label dim'}, t.id));
       }
     }
     for (const cp of this.model.controlPoints) {
       const x = this.x(cp.easting), y = this.y(cp.northing);
-      const tri = svg('path', {d: `M${x},${y - 7}L${x + 6.5},${y + 4.5}L${x - 6.5},${y + 4.5}Z`, class: 'control-point'});
-      tri.appendChild(svg('title', {}, `control point ${cp.id}: N ${coord(cp.northing)} E ${coord(cp.easting)} H ${coord(cp.height)}`));
+      const tri = svg('path', {
+        d: `M${x},${y - 7}L${x + 6.5},${y + 4.5}L${x - 6.5},${y + 4.5}Z`,
+        class: 'control-point'
+      });
+      tri.appendChild(
+          svg('title', {},
+              `control point ${cp.id}: N ${coord(cp.northing)} E ${coord(cp.easting)} H ${
+                  coord(cp.height)}`));
       statics.appendChild(tri);
       statics.appendChild(svg('text', {x: x + 9, y: y + 4, class: 'label'}, cp.id));
     }
@@ -244,16 +263,24 @@ export class PlanView {
       const fix = s.lastFix;
       if (fix && (s.state === 'tracking' || s.state === 'target_lost')) {
         sight.appendChild(svg('line', {
-          x1: x, y1: y, x2: this.x(fix.easting), y2: this.y(fix.northing),
-          class: `sight ${s.state === 'tracking' ? '' : 'lost'}`, stroke: s.color,
+          x1: x,
+          y1: y,
+          x2: this.x(fix.easting),
+          y2: this.y(fix.northing),
+          class: `sight ${s.state === 'tracking' ? '' : 'lost'}`,
+          stroke: s.color,
         }));
       }
       const g = svg('g', {class: 'station', 'data-station': s.id});
-      g.appendChild(svg('circle', {cx: x, cy: y, r: 9, fill: 'none', stroke: s.color, 'stroke-width': 2}));
+      g.appendChild(
+          svg('circle', {cx: x, cy: y, r: 9, fill: 'none', stroke: s.color, 'stroke-width': 2}));
       g.appendChild(svg('circle', {cx: x, cy: y, r: 2.5, fill: s.color}));
-      g.appendChild(svg('title', {}, `station ${s.id}: N ${coord(s.setup.northing)} E ${coord(s.setup.easting)}`));
+      g.appendChild(
+          svg('title', {},
+              `station ${s.id}: N ${coord(s.setup.northing)} E ${coord(s.setup.easting)}`));
       statics.appendChild(g);
-      statics.appendChild(svg('text', {x: x + 12, y: y - 10, class: 'label station-label', fill: s.color}, s.id));
+      statics.appendChild(
+          svg('text', {x: x + 12, y: y - 10, class: 'label station-label', fill: s.color}, s.id));
     }
   }
 
@@ -279,16 +306,25 @@ export class PlanView {
         lastY = y;
       }
       trails.appendChild(svg('path', {
-        d, class: 'trail', stroke: color, 'data-key': trail.key,
-        'data-points': pts.length, 'data-first-seq': pts[0].seq, 'data-last-seq': pts[pts.length - 1].seq,
+        d,
+        class: 'trail',
+        stroke: color,
+        'data-key': trail.key,
+        'data-points': pts.length,
+        'data-first-seq': pts[0].seq,
+        'data-last-seq': pts[pts.length - 1].seq,
       }));
       if (this.showEllipses) {
         const every = Math.max(1, Math.ceil(pts.length / TRAIL_ELLIPSES));
         for (let i = pts.length - 1 - every; i >= 0; i -= every) {
           const p = pts[i];
           ellipses.appendChild(svg('ellipse', {
-            cx: this.x(p.e), cy: this.y(p.n), rx: Math.max(0.5, p.se * k * this.view.scale),
-            ry: Math.max(0.5, p.sn * k * this.view.scale), class: 'ellipse faint', stroke: color,
+            cx: this.x(p.e),
+            cy: this.y(p.n),
+            rx: Math.max(0.5, p.se * k * this.view.scale),
+            ry: Math.max(0.5, p.sn * k * this.view.scale),
+            class: 'ellipse faint',
+            stroke: color,
           }));
         }
       }
@@ -296,18 +332,30 @@ export class PlanView {
       const x = this.x(p.e), y = this.y(p.n);
       if (this.showEllipses) {
         ellipses.appendChild(svg('ellipse', {
-          cx: x, cy: y, rx: Math.max(0.5, p.se * k * this.view.scale),
-          ry: Math.max(0.5, p.sn * k * this.view.scale), class: 'ellipse', stroke: color,
+          cx: x,
+          cy: y,
+          rx: Math.max(0.5, p.se * k * this.view.scale),
+          ry: Math.max(0.5, p.sn * k * this.view.scale),
+          class: 'ellipse',
+          stroke: color,
         }));
       }
       const marker = svg('g', {
-        class: `target-marker${p.q ? ' flagged' : ''}`, 'data-target': trail.target,
-        'data-station': trail.station, 'data-seq': p.seq, 'data-northing': p.n, 'data-easting': p.e,
+        class: `target-marker${p.q ? ' flagged' : ''}`,
+        'data-target': trail.target,
+        'data-station': trail.station,
+        'data-seq': p.seq,
+        'data-northing': p.n,
+        'data-easting': p.e,
       });
       marker.appendChild(svg('circle', {cx: x, cy: y, r: 5.5, fill: color}));
-      marker.appendChild(svg('title', {}, `${trail.target} (${trail.station}) #${p.seq}: N ${coord(p.n)} E ${coord(p.e)}${p.q ? ` [${p.q}]` : ''}`));
+      marker.appendChild(
+          svg('title', {},
+              `${trail.target} (${trail.station}) #${p.seq}: N ${coord(p.n)} E ${coord(p.e)}${
+                  p.q ? ` [${p.q}]` : ''}`));
       markers.appendChild(marker);
-      markers.appendChild(svg('text', {x: x + 9, y: y - 8, class: 'label target-label'}, trail.target));
+      markers.appendChild(
+          svg('text', {x: x + 9, y: y - 8, class: 'label target-label'}, trail.target));
     }
   }
 
@@ -327,21 +375,32 @@ export class PlanView {
     const meters = niceFloor(140 / this.view.scale);
     const w = meters * this.view.scale;
     const bx = 30, by = this.height - 42;
-    const bar = svg('g', {class: 'scale-bar', transform: `translate(${bx},${by})`, 'data-metres': meters});
+    const bar =
+        svg('g', {class: 'scale-bar', transform: `translate(${bx},${by})`, 'data-metres': meters});
     bar.appendChild(svg('rect', {x: -8, y: -22, width: w + 16, height: 34, class: 'overlay-box'}));
     for (let i = 0; i < 4; ++i) {
-      bar.appendChild(svg('rect', {x: (i * w) / 4, y: 0, width: w / 4, height: 5, class: i % 2 ? 'bar-light' : 'bar-dark'}));
+      bar.appendChild(svg('rect', {
+        x: (i * w) / 4,
+        y: 0,
+        width: w / 4,
+        height: 5,
+        class: i % 2 ? 'bar-light' : 'bar-dark'
+      }));
     }
     bar.appendChild(svg('text', {x: 0, y: -7, class: 'scale-label'}, '0'));
     bar.appendChild(svg('text', {x: w, y: -7, class: 'scale-label end'}, length(meters)));
     g.appendChild(bar);
     // Legend of the ellipses.
     if (this.showEllipses) {
-      g.appendChild(svg('text', {x: this.width - 14, y: this.height - 24, class: 'legend end', 'data-exaggeration': k},
-        `error ellipses 1\u03c3 \u00d7 ${k}`));
+      g.appendChild(svg(
+          'text',
+          {x: this.width - 14, y: this.height - 24, class: 'legend end', 'data-exaggeration': k},
+          `error ellipses 1\u03c3 \u00d7 ${k}`));
     }
     if (!this.auto) {
-      g.appendChild(svg('text', {x: this.width - 14, y: this.height - 40, class: 'legend end'}, 'view fixed: press F to follow'));
+      g.appendChild(
+          svg('text', {x: this.width - 14, y: this.height - 40, class: 'legend end'},
+              'view fixed: press F to follow'));
     }
   }
 }

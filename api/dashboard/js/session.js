@@ -28,11 +28,7 @@ export function readUrlOptions() {
     const v = Number(params.get(name));
     return params.has(name) && Number.isFinite(v) && v >= min && v <= max ? v : fallback;
   };
-  const list = (name) =>
-    (params.get(name) ?? '')
-      .split(',')
-      .map((s) => s.trim())
-      .filter(Boolean);
+  const list = (name) => (params.get(name) ?? '').split(',').map((s) => s.trim()).filter(Boolean);
   return {
     trailMinutes: number('trail', 10, 0.1, 240),
     trailCap: Math.round(number('trail_points', 3000, 2, 50000)),
@@ -42,9 +38,7 @@ export function readUrlOptions() {
   };
 }
 
-export function getToken() {
-  return storage()?.getItem(TOKEN_KEY) ?? '';
-}
+export function getToken() { return storage()?.getItem(TOKEN_KEY) ?? ''; }
 
 export function setToken(token) {
   const s = storage();
@@ -80,9 +74,7 @@ export function savePosition(station, position) {
   }
 }
 
-export function forgetPosition(station) {
-  storage()?.removeItem(SEQ_PREFIX + station);
-}
+export function forgetPosition(station) { storage()?.removeItem(SEQ_PREFIX + station); }
 
 export function forgetAllPositions() {
   const s = storage();

@@ -6,12 +6,13 @@ import {streamUrl} from './api.js';
 const BACKOFF_MIN_MS = 500;
 const BACKOFF_MAX_MS = 15000;
 const REPLAY_FAILED = 1011;  // the server could not replay (e.g. the database is away)
-const REWIND_AFTER = 30;  // this many old seqs in a row: the numbering started again
+const REWIND_AFTER = 30;     // this many old seqs in a row: the numbering started again
 
-// Callbacks: onFix(fix, live) (live: false for what looks like the replay burst), onState(message), onStatus({phase, detail, retryAt}), onRewind() when
-// the service's sequence numbers went back (it started afresh without a database).
-// `startSince` is where the first connection replays from; later ones resume after the newest
-// seq taken in. Duplicates (seq not above the newest) are dropped here.
+// Callbacks: onFix(fix, live) (live: false for what looks like the replay burst), onState(message),
+// onStatus({phase, detail, retryAt}), onRewind() when the service's sequence numbers went back (it
+// started afresh without a database). `startSince` is where the first connection replays from;
+// later ones resume after the newest seq taken in. Duplicates (seq not above the newest) are
+// dropped here.
 export class StationStream {
   constructor(station, {startSince = 0, fallbackSince = 0, onFix, onState, onStatus, onRewind}) {
     this.station = station;
@@ -120,7 +121,8 @@ export class StationStream {
       if (ws !== this.ws) return;
       this.ws = null;
       if (this.stopped) return;
-      if (ev.code === REPLAY_FAILED && this.lastSeq === 0 && this.nextSince !== this.fallbackSince) {
+      if (ev.code === REPLAY_FAILED && this.lastSeq === 0 &&
+          this.nextSince !== this.fallbackSince) {
         // The replay reached further back than the service can serve: resume from what it
         // still holds in memory.
         this.nextSince = this.fallbackSince;
