@@ -1,5 +1,5 @@
-# tests/browser: the dashboard in headless Chromium (playwright-core, label browser) and the check
-# that the page's command table mirrors the station's state machine (plain node, label unit).
+# tests/browser: the dashboard in headless Chromium (playwright-core, label browser), its stream
+# logic against a fake WebSocket and its command table against the state machine (node, label unit).
 find_program(GYRORTS_NODE node)
 if(NOT GYRORTS_NODE)
   # Registered all the same, so that a machine without Node.js fails the test instead of skipping.
@@ -17,4 +17,10 @@ add_test(NAME dashboard_commands_table
   COMMAND ${GYRORTS_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/commands_table_test.mjs
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dashboard_commands_table PROPERTIES LABELS unit TIMEOUT 60
+  ENVIRONMENT "GYRORTS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+add_test(NAME dashboard_stream
+  COMMAND ${GYRORTS_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/stream_test.mjs
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dashboard_stream PROPERTIES LABELS unit TIMEOUT 60
   ENVIRONMENT "GYRORTS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

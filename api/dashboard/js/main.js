@@ -65,12 +65,13 @@ async function load() {
           session.getToken() ? 'The service refused this token.' :
                                'This service needs a token to read.');
       if (session.getToken()) session.setToken('');
-    } else {
-      $('#plan-status').textContent = `cannot load the stations: ${e.message}`;
+      return;  // signing in reloads the page
     }
+    $('#plan-status').textContent = `cannot load the stations: ${e.message}; retrying`;
     setTimeout(load, 5000);
     return;
   }
+  $('#plan-status').textContent = '';
   if (opts.stations.length) stations = stations.filter((s) => opts.stations.includes(s.id));
   const [cps, targets] = await Promise.allSettled([api.getControlPoints(), api.getTargets()]);
   if (cps.status === 'fulfilled') model.setControlPoints(cps.value);

@@ -23,6 +23,7 @@ export class StationStream {
     this.onState = onState;
     this.onStatus = onStatus;
     this.onRewind = onRewind;
+    this.note = '';  // kept in the live status: what the replay could not bring back
     this.stale = 0;
     this.ws = null;
     this.attempt = 0;
@@ -85,7 +86,8 @@ export class StationStream {
       if (ws !== this.ws) return;
       this.opened = performance.now();
       this.attempt = 0;
-      this.status('live', since > 0 ? `resumed after #${since}` : '');
+      const what = since > 0 ? `resumed after #${since}` : '';
+      this.status('live', [what, this.note].filter(Boolean).join(' · '));
     };
     ws.onmessage = (ev) => {
       if (ws !== this.ws) return;
@@ -126,6 +128,7 @@ export class StationStream {
         // The replay reached further back than the service can serve: resume from what it
         // still holds in memory.
         this.nextSince = this.fallbackSince;
+        this.note = 'older fixes not replayed';
         this.status('degraded', `replay failed (${ev.reason || 'database away'}): resuming live`);
         this.timer = setTimeout(() => this.connect(), BACKOFF_MIN_MS);
         return;
