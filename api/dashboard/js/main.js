@@ -18,7 +18,6 @@ const events = new EventLog(document.getElementById('events'));
 const REWIND_MARGIN = 100;
 const cards = new Map();
 const streams = new Map();
-const serverSeq = new Map();  // the service's newest seq per station when the page loaded
 let role = 'anonymous';
 const $ = (sel) => document.querySelector(sel);
 
@@ -97,7 +96,6 @@ function startStation(view) {
   cards.set(view.id, card);
   $('#stations').appendChild(card.node);
   const serverLast = view.last_fix?.seq ?? 0;
-  serverSeq.set(view.id, serverLast);
   let pos = session.loadPosition(view.id);
   if (pos && pos.last > serverLast) {
     session.forgetPosition(view.id);  // the service started afresh: its seqs went back
@@ -106,7 +104,7 @@ function startStation(view) {
   let since = 0;
   let fallback = serverLast;
   if (pos) {
-    since = pos.from > 1 ? pos.from - 1 : pos.last;
+    since = Math.max(1, pos.from - 1);  // since=0 would mean live only
     fallback = pos.last;
   } else if (serverLast > 0) {
     since = Math.max(1, serverLast - opts.trailCap);  // show the recent trail at once
