@@ -9,5 +9,7 @@ endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 with optimisation reports the operator delete of every Asio coroutine frame as
   # mismatched with its allocation (a false positive of the coroutine lowering), so it is off.
-  target_compile_options(gyrorts_warnings INTERFACE -Wno-mismatched-new-delete)
+  # Likewise -Wmaybe-uninitialized fires inside Boost.Variant2 (boost::system::result) at -O2.
+  target_compile_options(gyrorts_warnings INTERFACE -Wno-mismatched-new-delete
+                                                    -Wno-maybe-uninitialized)
 endif()
