@@ -116,6 +116,16 @@ api::server_config server_config_of(const service::service_config& c) {
   s.max_connections = c.api.max_connections;
   s.max_body_bytes = c.api.max_body_bytes;
   s.allow_anonymous_reads = c.api.allow_anonymous_reads;
+  s.max_header_bytes = c.api.max_header_bytes;
+  s.request_timeout = c.api.request_timeout;
+  s.idle_timeout = c.api.idle_timeout;
+  s.handler_timeout = c.api.handler_timeout;
+  s.stream_write_timeout = c.api.stream_write_timeout;
+  s.stream_idle_timeout = c.api.stream_idle_timeout;
+  s.stream_send_buffer = c.api.stream_send_buffer_bytes;
+  s.stream_replay_limit = c.api.stream_replay_limit;
+  s.max_track_limit = c.api.max_track_limit;
+  s.max_event_limit = c.api.max_event_limit;
   for (const auto& t : c.api.tokens)
     s.tokens.push_back(
         {t.token, t.role == "operator" ? api::role::operator_ : api::role::viewer, t.name});
@@ -177,7 +187,7 @@ int serve_command(std::span<char* const> args) {
   if (!config.database.url.empty())
     queries = std::make_unique<service::store::query_client>(config.database.url);
 
-  service::fix_hub hub;
+  service::fix_hub hub(service::hub_options{config.api.replay_memory, config.api.stream_queue});
   asio::io_context io(options.threads);
   asio::thread_pool blocking(2);
 

@@ -170,6 +170,22 @@ api_config parse_api(const json_reader& r) {
   a.dashboard_dir = r.string("dashboard_dir", "");
   a.max_body_bytes = static_cast<std::size_t>(r.integer("max_body_bytes", 1 << 20, 1024, 1 << 28));
   a.max_connections = static_cast<std::size_t>(r.integer("max_connections", 512, 1, 100000));
+  const auto size = [&r](std::string_view key, std::size_t fallback, long long min, long long max) {
+    return static_cast<std::size_t>(r.integer(key, static_cast<long long>(fallback), min, max));
+  };
+  a.max_header_bytes = size("max_header_bytes", a.max_header_bytes, 1024, 1 << 20);
+  a.request_timeout = millis(r, "request_timeout_ms", a.request_timeout);
+  a.idle_timeout = millis(r, "idle_timeout_ms", a.idle_timeout);
+  a.handler_timeout = millis(r, "handler_timeout_ms", a.handler_timeout);
+  a.stream_write_timeout = millis(r, "stream_write_timeout_ms", a.stream_write_timeout);
+  a.stream_idle_timeout = millis(r, "stream_idle_timeout_ms", a.stream_idle_timeout);
+  a.stream_send_buffer_bytes =
+      size("stream_send_buffer_bytes", a.stream_send_buffer_bytes, 0, 1 << 26);
+  a.stream_queue = size("stream_queue", a.stream_queue, 1, 1 << 22);
+  a.replay_memory = size("replay_memory", a.replay_memory, 1, 1 << 24);
+  a.stream_replay_limit = size("stream_replay_limit", a.stream_replay_limit, 1, 1 << 26);
+  a.max_track_limit = size("max_track_limit", a.max_track_limit, 1, 1 << 26);
+  a.max_event_limit = size("max_event_limit", a.max_event_limit, 1, 1 << 24);
   const auto& tokens = r.array("tokens");
   std::set<std::string> seen;
   for (std::size_t i = 0; i < tokens.size(); ++i) {

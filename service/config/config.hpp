@@ -127,6 +127,19 @@ struct api_config {
   std::string dashboard_dir;  // empty: the built-in api/dashboard of the source tree
   std::size_t max_body_bytes = 1 << 20;
   std::size_t max_connections = 512;
+  // Server and stream limits (docs/configuration.md, "api server limits").
+  std::size_t max_header_bytes = 16 * 1024;
+  std::chrono::milliseconds request_timeout{10000};
+  std::chrono::milliseconds idle_timeout{60000};
+  std::chrono::milliseconds handler_timeout{30000};
+  std::chrono::milliseconds stream_write_timeout{10000};
+  std::chrono::milliseconds stream_idle_timeout{60000};
+  std::size_t stream_send_buffer_bytes = 0;
+  std::size_t stream_queue = 1024;
+  std::size_t replay_memory = 8192;
+  std::size_t stream_replay_limit = 100000;
+  std::size_t max_track_limit = 100000;
+  std::size_t max_event_limit = 10000;
 };
 
 struct service_config {
