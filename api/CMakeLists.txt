@@ -7,6 +7,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 configure_file(openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
 
 add_library(gyrorts_api STATIC
+  analysis_handlers.cpp
   auth.cpp
   data_handlers.cpp
   error_mapping.cpp

@@ -1,6 +1,7 @@
 // routes.cpp: the one route table and the segment-wise matcher.
 #include "api/routes.hpp"
 
+#include "api/analysis_handlers.hpp"
 #include "api/handlers.hpp"
 
 #include <array>
@@ -29,6 +30,12 @@ std::span<const route> routes() {
       route{http::verb::get, "/setups", access::read, "listSetups", handlers::setups},
       route{http::verb::get, "/tracks", access::read, "getTracks", handlers::tracks},
       route{http::verb::get, "/analysis", access::read, "getAnalysis", handlers::analysis},
+      route{http::verb::get, "/passes", access::read, "getPasses", handlers::passes},
+      route{http::verb::get, "/plots/errors.svg", access::read, "getErrorPlot",
+            handlers::plot_errors},
+      route{http::verb::get, "/plots/scatter.svg", access::read, "getScatterPlot",
+            handlers::plot_scatter},
+      route{http::verb::get, "/plots/plan.svg", access::read, "getPlanPlot", handlers::plot_plan},
       route{http::verb::get, "/stream", access::read, "stream", nullptr},
   };
   return table;

@@ -318,7 +318,7 @@ std::string plan_view_svg(std::span<const plan_track> tracks, std::span<const pl
     const auto p = f.at(m.position.easting, m.position.northing);
     const std::array<svg::point, 3> tri{svg::point{p.x, p.y - 6}, svg::point{p.x - 5, p.y + 4},
                                         svg::point{p.x + 5, p.y + 4}};
-    doc.polygon(tri, svg::filled("#fff", 1.0, "#000"));
+    doc.polygon(tri, svg::stroke("#000", 1.2));  // open: a static track's dot shows
     doc.text({p.x + 7, p.y - 6}, m.label, 10.0);
   }
   return doc.str();

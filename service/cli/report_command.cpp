@@ -179,22 +179,26 @@ std::vector<std::pair<std::string, geo::grid_point>> read_truth_file(const std::
   return out;
 }
 
-// The control point of a target: given, named, or the measuring station's first one.
-std::optional<geo::grid_point> control_point_of(const options& o,
-                                                const service::service_config* config,
-                                                const std::vector<service::fix>& fixes) {
+// The control point of a target: given, named, or the measuring station's first one; labelled by
+// its id when it has one.
+std::optional<service::plan_marker> control_point_of(const options& o,
+                                                     const service::service_config* config,
+                                                     const std::vector<service::fix>& fixes) {
+  const auto marker = [](const service::control_point_config& cp) {
+    return service::plan_marker{cp.id, {cp.northing, cp.easting, cp.height}};
+  };
   if (!o.control_point.empty()) {
-    if (const auto p = parse_point(o.control_point)) return p;
+    if (const auto p = parse_point(o.control_point))
+      return service::plan_marker{"control point", *p};
     if (!config) throw usage_error("--control-point " + o.control_point + " needs --config FILE");
     const auto* cp = config->find_control_point(o.control_point);
     if (!cp) throw usage_error("unknown control point " + o.control_point + " in " + o.config_path);
-    return geo::grid_point{cp->northing, cp->easting, cp->height};
+    return marker(*cp);
   }
   if (!config || fixes.empty()) return std::nullopt;
   for (const auto& s : config->stations)
     if (s.id == fixes.front().station && !s.control_points.empty())
-      if (const auto* cp = config->find_control_point(s.control_points.front()))
-        return geo::grid_point{cp->northing, cp->easting, cp->height};
+      if (const auto* cp = config->find_control_point(s.control_points.front())) return marker(*cp);
   return std::nullopt;
 }
 
@@ -281,11 +285,13 @@ int run(const options& o) {
       if (!cp) throw usage_error("no control point for " + t.target + ": give --control-point");
       std::vector<geo::grid_point> positions;
       for (const auto& f : t.fixes) positions.push_back(f.position);
-      analyses.push_back(service::analyse_track(t.target, positions, *t.truth, *cp));
+      analyses.push_back(service::analyse_track(t.target, positions, *t.truth, cp->position));
       obj = service::to_json(analyses.back());
       obj["truth"] = point_json(*t.truth);
-      obj["control_point"] = point_json(*cp);
-      if (markers.empty()) markers.push_back({"control point", *cp});
+      obj["control_point"] = point_json(cp->position);
+      if (std::none_of(markers.begin(), markers.end(),
+                       [&](const auto& m) { return m.label == cp->label; }))
+        markers.push_back(*cp);
     }
     if (o.passes) {
       service::pass_options po;

@@ -9,3 +9,7 @@ gyrorts_add_test(analysis_integration_tests LABEL integration TIMEOUT 180
 target_compile_definitions(analysis_integration_tests PRIVATE
   GYRORTS_EXECUTABLE="$<TARGET_FILE:gyrorts>")
 add_dependencies(analysis_integration_tests gyrorts)
+
+gyrorts_add_test(analysis_api_tests LABEL unit
+  SOURCES api_analysis_test.cpp
+  LIBS gyrorts_api_test_support)
