@@ -239,7 +239,8 @@ try {
 } finally {
   clearTimeout(overall);
   if (context) await context.close().catch(() => {});
-  await stopAll();
+  // How they ended (SIGTERM: both exit 0; a sanitizer report would make it non-zero).
+  console.log(`stopped: ${JSON.stringify(await stopAll())}`);
   rmSync(profile, {recursive: true, force: true});
   if (system && status === 0)
     system.cleanup();

@@ -7,10 +7,12 @@ import {join} from 'node:path';
 
 const children = new Set();
 
-// Stops every child still running: SIGTERM, then SIGKILL after `graceMs`.
+// Stops every child still running: SIGTERM, then SIGKILL after `graceMs`. Answers how each
+// ended: {name: exit code or signal name}.
 export async function stopAll(graceMs = 5000) {
-  const waits = [...children].map((child) => stopChild(child, graceMs));
-  await Promise.all(waits);
+  const list = [...children];
+  const codes = await Promise.all(list.map((child) => stopChild(child, graceMs)));
+  return Object.fromEntries(list.map((child, i) => [child.gyrortsName, codes[i]]));
 }
 
 function stopChild(child, graceMs) {
@@ -52,6 +54,7 @@ for (const sig of ['SIGINT', 'SIGTERM', 'SIGHUP']) {
 export function start(name, file, args, {cwd, env, ready, timeoutMs, logDir}) {
   const child =
       spawn(file, args, {cwd, env: {...process.env, ...env}, stdio: ['ignore', 'pipe', 'pipe']});
+  child.gyrortsName = name;
   children.add(child);
   let out = '';
   let err = '';
