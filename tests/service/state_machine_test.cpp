@@ -101,13 +101,13 @@ TEST(StateMachine, FollowsThePapersSetUpAndMeasuringStages) {
 
 TEST(StateMachine, EveryStateIsReachableAndCanBeLeft) {
   std::set<station_state> reached{station_state::disconnected};
-  std::queue<station_state> todo;
-  todo.push(station_state::disconnected);
-  while (!todo.empty()) {
-    const auto s = todo.front();
-    todo.pop();
+  std::queue<station_state> frontier;
+  frontier.push(station_state::disconnected);
+  while (!frontier.empty()) {
+    const auto s = frontier.front();
+    frontier.pop();
     for (const auto& row : transition_table())
-      if (row.from == s && reached.insert(row.to).second) todo.push(row.to);
+      if (row.from == s && reached.insert(row.to).second) frontier.push(row.to);
   }
   EXPECT_EQ(reached.size(), station_state_count);
   for (auto s : all_states()) {
