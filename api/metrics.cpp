@@ -89,6 +89,20 @@ std::string render_metrics(const service::hub_stats& hub, const health_view& hea
   header(out, "gyrorts_websocket_replayed_total", "counter", "Fixes sent by `since` replays.");
   out << "gyrorts_websocket_replayed_total " << counters.replayed_frames.load() << '\n';
 
+  header(out, "gyrorts_stream_internal_latency_seconds", "histogram",
+         "From an instrument reply's last byte in to its live WebSocket frame out, per client.");
+  std::uint64_t frames = 0;
+  for (std::size_t i = 0; i < stream_latency_buckets.size(); ++i) {
+    frames += counters.stream_latency_counts[i].load(std::memory_order_relaxed);
+    out << "gyrorts_stream_internal_latency_seconds_bucket{le=\""
+        << number(stream_latency_buckets[i]) << "\"} " << frames << '\n';
+  }
+  frames += counters.stream_latency_counts.back().load(std::memory_order_relaxed);
+  out << "gyrorts_stream_internal_latency_seconds_bucket{le=\"+Inf\"} " << frames << '\n';
+  out << "gyrorts_stream_internal_latency_seconds_sum "
+      << number(static_cast<double>(counters.stream_latency_sum_ns.load()) * 1e-9) << '\n';
+  out << "gyrorts_stream_internal_latency_seconds_count " << frames << '\n';
+
   header(out, "gyrorts_http_connections", "gauge", "HTTP connections open now.");
   out << "gyrorts_http_connections " << counters.connections_open.load() << '\n';
   header(out, "gyrorts_http_connections_refused_total", "counter",

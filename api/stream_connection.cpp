@@ -125,6 +125,8 @@ asio::awaitable<void> connection::serve_stream(http_request req, const request_t
       if (it != replayed.end() && frame->seq <= it->second) continue;
     }
     ok = co_await write_frame(frame->text);
+    if (ok && frame->type == service::stream_frame::kind::fix)
+      state_->counters.record_stream_latency(service::clock::now() - frame->received_at);
   }
   sub_->cancel();
 

@@ -51,6 +51,7 @@ void fix_hub::publish(const fix& value) {
   frame->target = value.target;
   frame->seq = value.seq;
   frame->t = value.measured_at;
+  frame->received_at = value.received_at;
   frame->text = fix_to_json(value).dump();
   const double latency =
       std::max(0.0, std::chrono::duration<double>(clock::now() - value.measured_at).count());

@@ -28,10 +28,11 @@ struct stream_frame {
   enum class kind : std::uint8_t { fix, state };
   kind type = kind::fix;
   std::string station;
-  std::string target;    // fix frames only
-  std::int64_t seq = 0;  // fix frames only
-  clock::time_point t;   // measurement epoch (fix) or event time (state)
-  std::string text;      // the JSON message
+  std::string target;             // fix frames only
+  std::int64_t seq = 0;           // fix frames only
+  clock::time_point t;            // measurement epoch (fix) or event time (state)
+  clock::time_point received_at;  // fix frames: when the instrument's reply arrived
+  std::string text;               // the JSON message
 };
 // (Not named frame_ptr: GCC 12 uses that name inside every coroutine frame, -Wshadow.)
 using shared_frame = std::shared_ptr<const stream_frame>;
