@@ -1,0 +1,123 @@
+// options.cpp: parsing gyrorts-load's command line (defaults from the build tree).
+#include "tools/load/options.hpp"
+
+#include <unistd.h>
+#include <charconv>
+#include <cstdlib>
+
+namespace gyrorts::load {
+
+const char* const usage_text =
+    "usage: gyrorts-load [--stations N] [--rate HZ] [--clients M] [--duration S] [--warmup S]\n"
+    "                    [--latency-ms MS] [--db URL | --no-db] [--service HOST:PORT]\n"
+    "                    [--sim-port-base P] [--write-config FILE] [--replay-memory N]\n"
+    "                    [--stream-queue N] [--threads T] [--setup-timeout S] [--work DIR]\n"
+    "                    [--scene FILE] [--base-config FILE] [--gyrorts BIN] [--pg-script FILE]\n"
+    "                    [--sample-interval S] [--json FILE] [--check]\n"
+    "Runs N simulated gyro RTSs at HZ each against `gyrorts serve` (started here with a private\n"
+    "PostgreSQL unless --service/--db/--no-db), M WebSocket clients, and reports fixes/s,\n"
+    "latencies, drops, CPU and RSS as a table and as JSON (docs/performance.md).\n";
+
+namespace {
+
+bool number(const std::string& text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return !text.empty() && end && *end == '\0';
+}
+
+bool count(const std::string& text, std::size_t& out) {
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return ec == std::errc{} && end == text.data() + text.size();
+}
+
+}  // namespace
+
+std::variant<load_options, usage_error> parse_options(const std::vector<std::string>& args) {
+  load_options o;
+  o.scene = GYRORTS_LOAD_SOURCE_DIR "/config/scenes/demo-face.json";
+  o.base_config = GYRORTS_LOAD_SOURCE_DIR "/config/demo-face.json";
+  o.gyrorts = GYRORTS_LOAD_GYRORTS;
+  o.pg_script = GYRORTS_LOAD_SOURCE_DIR "/scripts/pg";
+  o.work_dir = "/tmp/gyrorts-load-" + std::to_string(getpid());
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--no-db") {
+      o.no_db = true;
+      continue;
+    }
+    if (a == "--check") {
+      o.check = true;
+      continue;
+    }
+    if (a == "--help" || a == "-h") return usage_error{""};
+    if (i + 1 >= args.size()) return usage_error{a + " needs a value"};
+    const std::string& v = args[++i];
+    double d = 0;
+    std::size_t n = 0;
+    const auto positive = [&](double& field) -> bool {
+      if (!number(v, d) || !(d > 0)) return false;
+      field = d;
+      return true;
+    };
+    bool ok = true;
+    if (a == "--stations") {
+      ok = count(v, n) && n >= 1 && n <= 5000;
+      o.stations = n;
+    } else if (a == "--clients") {
+      ok = count(v, n) && n <= 2000;
+      o.clients = n;
+    } else if (a == "--rate") {
+      ok = positive(o.rate_hz) && o.rate_hz <= 20.0;
+    } else if (a == "--duration") {
+      ok = positive(o.duration_s);
+    } else if (a == "--warmup") {
+      ok = number(v, o.warmup_s) && o.warmup_s >= 0;
+    } else if (a == "--setup-timeout") {
+      ok = positive(o.setup_timeout_s);
+    } else if (a == "--sample-interval") {
+      ok = positive(o.sample_interval_s);
+    } else if (a == "--latency-ms") {
+      ok = number(v, o.latency_ms) && o.latency_ms >= 0 && o.latency_ms <= 1000;
+    } else if (a == "--scene") {
+      o.scene = v;
+    } else if (a == "--base-config") {
+      o.base_config = v;
+    } else if (a == "--gyrorts") {
+      o.gyrorts = v;
+    } else if (a == "--pg-script") {
+      o.pg_script = v;
+    } else if (a == "--work") {
+      o.work_dir = v;
+    } else if (a == "--db") {
+      o.db = v;
+    } else if (a == "--service") {
+      o.service = v;
+    } else if (a == "--sim-port-base") {
+      ok = count(v, n) && n >= 1 && n <= 65000;
+      o.sim_port_base = static_cast<std::uint16_t>(n);
+    } else if (a == "--write-config") {
+      o.write_config = v;
+    } else if (a == "--replay-memory") {
+      ok = count(v, n) && n >= 1;
+      o.replay_memory = n;
+    } else if (a == "--stream-queue") {
+      ok = count(v, n) && n >= 1;
+      o.stream_queue = n;
+    } else if (a == "--threads") {
+      ok = count(v, n) && n >= 1 && n <= 64;
+      o.threads = static_cast<int>(n);
+    } else if (a == "--json") {
+      o.json_out = v;
+    } else {
+      return usage_error{"unknown argument " + a};
+    }
+    if (!ok) return usage_error{"bad value for " + a + ": " + v};
+  }
+  if (o.db && o.no_db) return usage_error{"--db and --no-db exclude each other"};
+  if (o.sim_port_base != 0 && o.sim_port_base + o.stations > 65535)
+    return usage_error{"--sim-port-base + --stations exceeds 65535"};
+  return o;
+}
+
+}  // namespace gyrorts::load
