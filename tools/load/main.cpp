@@ -12,6 +12,7 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <thread>
 
@@ -103,10 +104,18 @@ int run(const load_options& o) {
   std::string db_url = o.db.value_or("");
   bool own_pg = false;
   std::unique_ptr<serve_process> serve;
+  std::map<std::string, std::int64_t> baseline;
   if (!o.service) {
     if (!o.db && !o.no_db) {
       db_url = pg_start(o.pg_script, work / "pg");
       own_pg = true;
+    }
+    if (!db_url.empty()) {
+      try {  // a database that already holds fixes of these stations: check only the new ones
+        for (const auto& s : stored_per_station(db_url)) baseline[s.station] = s.max_seq;
+      } catch (const std::exception&) {
+        // No fixes table yet: serve creates it.
+      }
     }
     std::vector<std::string> args{"serve", "--config", config_path.string(), "--threads",
                                   std::to_string(o.threads)};
@@ -201,7 +210,7 @@ int run(const load_options& o) {
   if (!db_url.empty() && serve) {
     try {
       std::uint64_t rows = 0, gaps = 0;
-      const auto per_station = stored_per_station(db_url);
+      const auto per_station = stored_per_station(db_url, baseline);
       for (const auto& s : per_station) {
         rows += s.rows;
         gaps += static_cast<std::uint64_t>(s.max_seq - s.min_seq + 1) - s.rows;

@@ -239,7 +239,8 @@ std::uint64_t count_fixes(const std::string& db_url) {
   return tx.exec1("SELECT count(*) FROM fixes")[0].as<std::uint64_t>();
 }
 
-std::vector<stored_station> stored_per_station(const std::string& db_url) {
+std::vector<stored_station> stored_per_station(const std::string& db_url,
+                                               const std::map<std::string, std::int64_t>& after) {
   pqxx::connection c(db_url);
   pqxx::nontransaction tx(c);
   std::vector<stored_station> out;
@@ -251,6 +252,17 @@ std::vector<stored_station> stored_per_station(const std::string& db_url) {
     s.rows = row[1].as<std::uint64_t>();
     s.min_seq = row[2].as<std::int64_t>();
     s.max_seq = row[3].as<std::int64_t>();
+    const auto before = after.find(s.station);
+    if (before != after.end()) {
+      const auto r = tx.exec_params1(
+          "SELECT count(*), coalesce(min(seq), 0), coalesce(max(seq), 0) FROM fixes "
+          "WHERE station = $1 AND seq > $2",
+          s.station, before->second);
+      s.rows = r[0].as<std::uint64_t>();
+      s.min_seq = r[1].as<std::int64_t>();
+      s.max_seq = r[2].as<std::int64_t>();
+      if (s.rows == 0) continue;
+    }
     out.push_back(std::move(s));
   }
   return out;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -85,6 +86,9 @@ struct stored_station {
 };
 // Rows in `fixes` (all stations).
 std::uint64_t count_fixes(const std::string& db_url);
-std::vector<stored_station> stored_per_station(const std::string& db_url);
+// Per station, the rows with seq above `after` (that station's highest seq before the run; none:
+// every row): a run's own fixes even in a database that holds earlier runs.
+std::vector<stored_station> stored_per_station(
+    const std::string& db_url, const std::map<std::string, std::int64_t>& after = {});
 
 }  // namespace gyrorts::load
