@@ -37,6 +37,7 @@ struct serve_options {
   std::vector<std::string> instruments;  // STATION=HOST:PORT
   std::optional<std::filesystem::path> migrations;
   int threads = 2;
+  bool check = false;  // --check: validate the configuration and the flags, then exit
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -53,6 +54,8 @@ serve_options parse_args(std::span<char* const> args) {
     };
     if (a == "--config") {
       o.config_path = value();
+    } else if (a == "--check") {
+      o.check = true;
     } else if (a == "--listen") {
       o.listen = value();
     } else if (a == "--db") {
@@ -156,6 +159,11 @@ int serve_command(std::span<char* const> args) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "gyrorts serve: config error: /site/crs: " << e.what() << "\n";
     return 2;
+  }
+  if (options.check) {
+    std::cout << "gyrorts serve: " << options.config_path << ": configuration ok ("
+              << config.stations.size() << " station(s))" << std::endl;
+    return 0;
   }
 
   const auto grid = config.site.crs.empty()
