@@ -25,6 +25,14 @@ double seconds_since(steady_clock::time_point t0) {
   return std::chrono::duration<double>(steady_clock::now() - t0).count();
 }
 
+// The 1-minute load average (other work on the machine shows here).
+double load_average() {
+  std::ifstream in("/proc/loadavg");
+  double one = 0;
+  in >> one;
+  return one;
+}
+
 double self_cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -173,6 +181,7 @@ int run(const load_options& o) {
   const auto j0 = machine_jiffies();
   const double self0 = self_cpu_seconds();
   const std::int64_t c0 = stored();
+  const double load0 = load_average();
   const std::uint64_t r0 = clients.fixes_received();
   const auto t0 = steady_clock::now();
   clients.set_measuring(true);
@@ -196,6 +205,7 @@ int run(const load_options& o) {
   const double window = seconds_since(t0);
   const std::uint64_t r1 = clients.fixes_received();
   const std::int64_t c1 = stored();
+  const double load1 = load_average();
   const double self1 = self_cpu_seconds();
   const auto j1 = machine_jiffies();
   const proc_sample p1 = pid > 0 ? sample_process(pid) : proc_sample{};
@@ -277,7 +287,9 @@ int run(const load_options& o) {
   r["cpu"] = {{"service_percent_of_core",
                pid > 0 ? 100.0 * (p1.cpu_seconds - p0.cpu_seconds) / window : 0.0},
               {"machine_busy_percent", total > 0 ? 100.0 * busy / total : 0.0},
-              {"load_tool_percent_of_core", 100.0 * (self1 - self0) / window}};
+              {"load_tool_percent_of_core", 100.0 * (self1 - self0) / window},
+              {"load_average_start", load0},
+              {"load_average_end", load1}};
   const auto mib = [](std::uint64_t kib) {
     return static_cast<double>(kib) / 1024.0;
   };

@@ -101,6 +101,8 @@ std::string report_table(const nlohmann::ordered_json& r) {
       fmt(at(r, "store", "seq_gaps")) + " / " + fmt(at(r, "store", "stations")));
   row("service CPU, % of one core", fmt(at(r, "cpu", "service_percent_of_core"), "%.1f"));
   row("machine CPU busy, % of all cores", fmt(at(r, "cpu", "machine_busy_percent"), "%.1f"));
+  row("load average (1 min) start / end", fmt(at(r, "cpu", "load_average_start"), "%.2f") + " / " +
+                                              fmt(at(r, "cpu", "load_average_end"), "%.2f"));
   row("gyrorts-load CPU, % of one core", fmt(at(r, "cpu", "load_tool_percent_of_core"), "%.1f"));
   row("service RSS start / end / peak MiB", fmt(at(r, "memory", "rss_start_mib"), "%.1f") + " / " +
                                                 fmt(at(r, "memory", "rss_end_mib"), "%.1f") +

@@ -13,6 +13,7 @@
 #include <boost/asio/write.hpp>
 
 #include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
@@ -118,14 +119,19 @@ void sim_farm::start() {
 
 void sim_farm::stop() {
   if (!thread_.joinable()) return;
+  // Close everything; the sessions and accept loops then end and run() returns. A session still
+  // waiting for a reply's time is cut short after 2 s.
   asio::post(io_, [this] {
     for (auto& in : instruments_) {
       boost::system::error_code ignored;
       in->acceptor.close(ignored);
       if (in->current) in->current->close(ignored);
     }
-    io_.stop();
   });
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (!io_.stopped() && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  io_.stop();
   thread_.join();
 }
 
