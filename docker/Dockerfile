@@ -13,9 +13,9 @@ ARG BASE=debian:bookworm
 ARG BINARIES=build
 
 FROM ${BASE} AS build
-# The packages scripts/bootstrap installs (tests/container checks the two lists agree), except
-# what only the host's own tests use. Not in the image: chromium fonts-dejavu-core podman runc
-# debootstrap catatonit uidmap
+# The packages scripts/bootstrap installs (tests/container checks that the two lists agree) but
+# those only the host's browser and container tests use, named on the next line:
+# host-only packages: chromium fonts-dejavu-core podman runc catatonit debootstrap
 ARG BUILD_PACKAGES="build-essential g++ cmake ninja-build pkg-config git ca-certificates \
   clang clang-format libclang-rt-14-dev \
   libboost1.81-dev \

@@ -1,0 +1,22 @@
+# tests/container: scripts/container-test under the ctest label `container` (the host's binaries in
+# podman images, the e2e suite through docker/podman-run), and the Dockerfile's package list (unit).
+
+gyrorts_add_test(container_files_tests LABEL unit SOURCES dockerfile_packages_test.cpp)
+
+# Every e2e test program (tests/e2e is added before this folder), run against the containers.
+set(container_test_args --gyrorts $<TARGET_FILE:gyrorts> --sim $<TARGET_FILE:gyrorts-sim>)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../e2e/CMakeLists.txt)
+  get_property(e2e_targets DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../e2e
+               PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS e2e_targets)
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      list(APPEND container_test_args --e2e $<TARGET_FILE:${t}>)
+    endif()
+  endforeach()
+endif()
+
+add_test(NAME container_test
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/container-test ${container_test_args})
+# Cold: debootstrap and three image builds before the tests (docs/deployment.md gives the times).
+set_tests_properties(container_test PROPERTIES LABELS container TIMEOUT 2700)
