@@ -1,0 +1,86 @@
+// outage_test.cpp: PostgreSQL stopped for 30 s (GYRORTS_FAULT_LONG=1: 120 s) while gyrorts-sim
+// streams at 20 Hz through `gyrorts serve`, then started again (issue 8, issue 11 part 3). It stops
+// the shared test cluster with $GYRORTS_PG_SCRIPT stop|start $GYRORTS_PG_DIR, so ctest runs it
+// alone.
+#include "tests/e2e/e2e_harness.hpp"
+
+#include <cstdio>
+
+namespace gyrorts::e2e {
+namespace {
+
+using std::chrono::seconds;
+
+std::string pg(const std::string& verb) {
+  const auto script = env("GYRORTS_PG_SCRIPT"), dir = env("GYRORTS_PG_DIR");
+  if (script.empty() || dir.empty())
+    throw std::runtime_error("GYRORTS_PG_SCRIPT and GYRORTS_PG_DIR must be set (scripts/test)");
+  const auto command = "bash '" + script + "' " + verb + " '" + dir + "' 2>/dev/null";
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) throw std::runtime_error("cannot run " + command);
+  std::string out;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, p)) out += buffer;
+  if (pclose(p) != 0) throw std::runtime_error(command + " failed");
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+// Starts the cluster again if a failed assertion left it stopped: later tests need it.
+struct restart_guard {
+  bool stopped = false;
+  ~restart_guard() {
+    try {
+      if (stopped) pg("start");
+    } catch (const std::exception& e) {
+      std::printf("could not start PostgreSQL again: %s\n", e.what());
+    }
+  }
+};
+
+TEST(E2eFaultOutage, PostgresDownThirtySecondsAt20HzEverySeqOnce) {
+  const auto outage = seconds(fault_long() ? 120 : 30);
+  single_site site;
+  const auto port = site.serve->port;
+  ASSERT_TRUE(site.flowing(40, seconds(150))) << "never started tracking";
+  ASSERT_TRUE(stored_up_to(site.options.url, site.station,
+                           site.fixes().back()["seq"].get<std::int64_t>(), seconds(20)));
+
+  restart_guard guard;
+  pg("stop");
+  guard.stopped = true;
+  const auto down_at = std::chrono::steady_clock::now();
+  const auto before = site.fixes().size();
+  ASSERT_TRUE(
+      eventually([&] { return http_get(port, "/api/v1/health").doc()["database"]["up"] == false; },
+                 seconds(15)))
+      << "/health never said the database is down";
+  std::this_thread::sleep_until(down_at + outage);
+  const auto during = site.fixes().size() - before;
+  const auto rate = static_cast<double>(during) / std::chrono::duration<double>(outage).count();
+  std::printf("outage %lld s: %zu fixes streamed meanwhile (%.1f Hz)\n",
+              static_cast<long long>(outage.count()), during, rate);
+  // The stream does not wait for the database: 20 Hz go on (tolerating a lost lock or two).
+  EXPECT_GT(rate, 15.0);
+  const auto journal = metric(port, "gyrorts_db_queue_depth");
+  std::printf("queue depth + journal records at the end of the outage: %.0f\n", journal);
+
+  const auto url = pg("start");
+  guard.stopped = false;
+  ASSERT_EQ(url, site.options.url) << "the cluster came back on another URL";
+  const auto up_at = std::chrono::steady_clock::now();
+  const auto seen = site.fixes().back()["seq"].get<std::int64_t>();
+  ASSERT_TRUE(stored_up_to(url, site.station, seen, seconds(90))) << "the journal was not replayed";
+  std::printf("everything up to seq %lld stored %.1f s after PostgreSQL came back\n",
+              static_cast<long long>(seen),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - up_at).count());
+  EXPECT_TRUE(
+      eventually([&] { return http_get(port, "/api/v1/health").doc()["database"]["up"] == true; },
+                 seconds(15)));
+  ASSERT_TRUE(site.flowing(40, seconds(60)));
+  EXPECT_EQ(site.serve->stop(), 0);
+  expect_stored_as_streamed(url, site.station, site.fixes());
+}
+
+}  // namespace
+}  // namespace gyrorts::e2e
