@@ -220,6 +220,9 @@ int serve_command(std::span<char* const> args) {
   sinks.last_seq = [&](std::string_view station) {
     return writer.max_seq(std::string(station));
   };
+  sinks.last_setup_id = [&](std::string_view station) {
+    return writer.max_setup_id(std::string(station));
+  };
   service::node_manager nodes(
       io.get_executor(), config,
       [](asio::any_io_executor strand, const service::station_config& s) {

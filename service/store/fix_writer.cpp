@@ -310,6 +310,29 @@ std::int64_t fix_writer::max_seq(const std::string& station) const {
   return best;
 }
 
+std::int64_t fix_writer::max_setup_id(const std::string& station) const {
+  // Set-up ids restart from here after a restart: reusing one would make the new set-up row a
+  // conflict (ignored) while its fixes refer to the old set-up.
+  std::int64_t best = 0;
+  {
+    const std::lock_guard lk(m_);
+    for (const auto& s : queue_.setups)
+      if (s.station == station) best = std::max(best, s.id);
+  }
+  if (const auto j = journal_.max_setup_id(station)) best = std::max(best, *j);
+  if (!opt_.db_url.empty()) {
+    try {
+      auto c = connect(opt_.db_url, "gyrorts-max-setup");
+      pqxx::nontransaction tx(*c);
+      const auto r =
+          tx.exec_params1("SELECT coalesce(max(id), 0) FROM setups WHERE station = $1", station);
+      best = std::max(best, r[0].as<std::int64_t>());
+    } catch (const std::exception&) {  // the database is down: the journal's ids are all we know
+    }
+  }
+  return best;
+}
+
 std::string metrics_text(const writer_stats& s) {
   std::ostringstream o;
   const auto metric = [&](const char* name, const char* type, const char* help, auto value) {

@@ -88,6 +88,9 @@ class fix_writer {
   // The highest seq of `station` anywhere: submitted to this writer, in the journal, or in the
   // database; while the database is down, the durable seq ceiling stands in for it. 0 if none.
   std::int64_t max_seq(const std::string& station) const;
+  // The highest set-up id of `station` queued, in the journal or in the database (0 if none; the
+  // journal and the queue only while the database is down).
+  std::int64_t max_setup_id(const std::string& station) const;
 
  private:
   struct batch {

@@ -88,8 +88,7 @@ journal::journal(fs::path dir, std::uint64_t max_segment_bytes)
     segments_[*n] = segment_info{static_cast<std::uint64_t>(fs::file_size(e.path())),
                                  static_cast<std::uint64_t>(c.entries.size())};
     ignored_bytes_ += c.ignored_bytes;
-    for (const auto& entry : c.entries)
-      if (const auto* f = std::get_if<service::fix>(&entry)) note_seqs_locked({f, 1});
+    for (const auto& entry : c.entries) note_entry_locked(entry);
     next_number_ = std::max(next_number_, *n + 1);
   }
 }
@@ -114,6 +113,15 @@ void journal::note_seqs_locked(std::span<const service::fix> fixes) {
   for (const auto& f : fixes) {
     auto [it, inserted] = max_seq_.try_emplace(f.station, f.seq);
     if (!inserted) it->second = std::max(it->second, f.seq);
+  }
+}
+
+void journal::note_entry_locked(const journal_entry& entry) {
+  if (const auto* f = std::get_if<service::fix>(&entry)) {
+    note_seqs_locked({f, 1});
+  } else if (const auto* s = std::get_if<service::setup_record>(&entry)) {
+    auto [it, inserted] = max_setup_id_.try_emplace(s->station, s->id);
+    if (!inserted) it->second = std::max(it->second, s->id);
   }
 }
 
@@ -176,6 +184,7 @@ void journal::append(std::span<const service::fix> fixes,
   const std::lock_guard lk(m_);
   write_locked(bytes, n);
   note_seqs_locked(fixes);
+  for (const auto& s : setups) note_entry_locked(s);
 }
 
 void journal::append(std::span<const journal_entry> entries) {
@@ -184,8 +193,7 @@ void journal::append(std::span<const journal_entry> entries) {
   for (const auto& e : entries) encode_record(e, bytes);
   const std::lock_guard lk(m_);
   write_locked(bytes, entries.size());
-  for (const auto& e : entries)
-    if (const auto* f = std::get_if<service::fix>(&e)) note_seqs_locked({f, 1});
+  for (const auto& e : entries) note_entry_locked(e);
 }
 
 void journal::sync() {
@@ -260,6 +268,13 @@ std::optional<std::int64_t> journal::max_seq(const std::string& station) const {
   const std::lock_guard lk(m_);
   const auto it = max_seq_.find(station);
   if (it == max_seq_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<std::int64_t> journal::max_setup_id(const std::string& station) const {
+  const std::lock_guard lk(m_);
+  const auto it = max_setup_id_.find(station);
+  if (it == max_setup_id_.end()) return std::nullopt;
   return it->second;
 }
 

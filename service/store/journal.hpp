@@ -65,6 +65,8 @@ class journal {
   journal_stats stats() const;
   // The highest seq of `station` in any record this journal holds or held (since opening).
   std::optional<std::int64_t> max_seq(const std::string& station) const;
+  // The highest set-up id of `station` in any record this journal holds or held (since opening).
+  std::optional<std::int64_t> max_setup_id(const std::string& station) const;
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
@@ -76,6 +78,7 @@ class journal {
   void open_active_locked();
   void close_active_locked();
   void note_seqs_locked(std::span<const service::fix> fixes);
+  void note_entry_locked(const journal_entry& entry);
   std::filesystem::path segment_path(std::uint64_t number) const;
 
   std::filesystem::path dir_;
@@ -89,6 +92,7 @@ class journal {
   bool dir_dirty_ = false;
   std::map<std::uint64_t, segment_info> segments_;  // by number, the active one included
   std::unordered_map<std::string, std::int64_t> max_seq_;
+  std::unordered_map<std::string, std::int64_t> max_setup_id_;
   std::uint64_t appended_ = 0;
   std::uint64_t synced_ = 0;
   std::uint64_t ignored_bytes_ = 0;
