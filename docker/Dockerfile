@@ -14,8 +14,8 @@ ARG BINARIES=build
 
 FROM ${BASE} AS build
 # The packages scripts/bootstrap installs (tests/container checks that the two lists agree) but
-# those only the host's browser and container tests use, named on the next line:
-# host-only packages: chromium fonts-dejavu-core podman runc catatonit debootstrap
+# those only the host's browser, e2e and container tests use, named on the next line:
+# host-only packages: chromium fonts-dejavu-core podman runc catatonit debootstrap faketime
 ARG BUILD_PACKAGES="build-essential g++ cmake ninja-build pkg-config git ca-certificates \
   clang clang-format libclang-rt-14-dev \
   libboost1.81-dev \
@@ -25,12 +25,14 @@ ARG BUILD_PACKAGES="build-essential g++ cmake ninja-build pkg-config git ca-cert
   postgresql-15 postgresql-15-postgis-3 postgresql-client-15 \
   curl jq procps iproute2 python3"
 ARG JOBS=2
+# Extra CMake arguments of the build stage (e.g. -DCMAKE_CXX_FLAGS=...).
+ARG CMAKE_ARGS=""
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends ${BUILD_PACKAGES} \
  && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DGYRORTS_WERROR=ON \
-      -DGYRORTS_BUILD_TESTS=OFF -DGYRORTS_BUILD_BENCHMARKS=OFF \
+      -DGYRORTS_BUILD_TESTS=OFF -DGYRORTS_BUILD_BENCHMARKS=OFF ${CMAKE_ARGS} \
  && cmake --build /build --target gyrorts gyrorts-sim --parallel ${JOBS} \
  && /src/docker/stage-payload /out /src /build/service/gyrorts /build/drivers/sim/gyrorts-sim
 
