@@ -280,7 +280,8 @@ int run(const load_options& o) {
                 {"clients_connected", totals.connected},
                 {"clients_closed_early", totals.closed_early},
                 {"close_reasons", totals.close_reasons},
-                {"service_dropped_clients", metric_sum(m1, "gyrorts_websocket_dropped_total")}};
+                {"service_dropped_clients",
+                 static_cast<std::uint64_t>(metric_sum(m1, "gyrorts_websocket_dropped_total"))}};
   r["store"] = store;
   const double busy = static_cast<double>(j1.first - j0.first);
   const double total = static_cast<double>(j1.second - j0.second);

@@ -78,7 +78,8 @@ std::variant<load_options, usage_error> parse_options(const std::vector<std::str
     } else if (a == "--sample-interval") {
       ok = positive(o.sample_interval_s);
     } else if (a == "--latency-ms") {
-      ok = number(v, o.latency_ms) && o.latency_ms >= 0 && o.latency_ms <= 1000;
+      ok = count(v, n) && n <= 1000;  // whole ms: the service's instrument.latency_ms
+      o.latency_ms = static_cast<double>(n);
     } else if (a == "--scene") {
       o.scene = v;
     } else if (a == "--base-config") {

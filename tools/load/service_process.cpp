@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -72,7 +73,7 @@ nlohmann::json service_config(const nlohmann::json& base, const config_options& 
     s["instrument"] = {{"transport", "tcp"},
                        {"host", "127.0.0.1"},
                        {"port", o.ports.at(k)},
-                       {"latency_ms", o.latency_ms}};
+                       {"latency_ms", static_cast<long>(std::lround(o.latency_ms))}};
     s["control_points"] = {cp["id"]};
     s["targets"] = {t["id"]};
     s["rate_hz"] = o.rate_hz;
