@@ -24,18 +24,26 @@ service_backend::service_backend(asio::any_io_executor blocking_executor,
   crs_ = grid.epsg() ? "EPSG:" + std::to_string(grid.epsg()) : grid.definition();
 }
 
+namespace {
+
+// The call is a parameter, so it lives in the coroutine frame. (A capturing coroutine lambda
+// keeps its captures in the lambda object, which co_spawn moves and destroys while the coroutine
+// still runs: a double free under ASan on every database query.)
+template <class T, class F>
+asio::awaitable<result<T>> call_catching(F call) {
+  try {
+    co_return call();
+  } catch (const std::exception& e) {
+    co_return failure(errc::db_unavailable, e.what());
+  }
+}
+
+}  // namespace
+
 template <class T, class F>
 asio::awaitable<result<T>> service_backend::blocking(F&& call) {
   co_return co_await asio::co_spawn(
-      blocking_,
-      [call = std::forward<F>(call)]() -> asio::awaitable<result<T>> {
-        try {
-          co_return call();
-        } catch (const std::exception& e) {
-          co_return failure(errc::db_unavailable, e.what());
-        }
-      },
-      asio::use_awaitable);
+      blocking_, call_catching<T>(std::decay_t<F>(std::forward<F>(call))), asio::use_awaitable);
 }
 
 station_view service_backend::view_of(const service::station& s) const {
