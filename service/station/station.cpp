@@ -247,6 +247,10 @@ void station::on_entered() {
       spawn(connect_job(g));
       return;
     case station_state::levelling:
+      // Levelling begins a set-up afresh (also after a link loss or a reboot): sights of the
+      // previous one must not be solved together with the new ones.
+      sights_.clear();
+      next_control_point_ = 0;
       spawn(level_job(g));
       return;
     case station_state::orienting:
