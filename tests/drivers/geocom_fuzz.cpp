@@ -31,10 +31,20 @@ void exercise_reply(const reply& r) {
   (void)parse_rc_only(r);
   (void)parse_tmc_get_full_meas(r);
   (void)parse_tmc_get_angle1(r);
+  (void)parse_tmc_get_angle5(r);
   (void)parse_tmc_get_coordinate(r);
+  (void)parse_tmc_get_simple_mea(r);
+  (void)parse_tmc_get_station(r);
+  (void)parse_tmc_get_prism_corr(r);
+  (void)parse_tmc_quick_dist(r);
   (void)parse_csv_get_instrument_name(r);
+  (void)parse_csv_get_instrument_no(r);
+  (void)parse_csv_get_int_temp(r);
+  (void)parse_csv_check_power(r);
   (void)parse_com_get_sw_version(r);
+  (void)parse_com_get_double_precision(r);
   (void)parse_mot_read_lock_status(r);
+  (void)parse_aus_get_user_lock_state(r);
   (void)parse_gyr_get_north_seek_result(r);
   (void)parse_lev_get_status(r);
   for (const std::string& p : r.params) {
@@ -64,10 +74,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (auto q = parse_request(**line)) {
         auto again = parse_request(encode_request(*q));
         check(again.has_value() && *again == *q);
+        // With a CRC field the request must parse back too (the CRC is checked on the way in).
+        auto with_crc = parse_request(encode_request(*q, true));
+        check(with_crc.has_value() && with_crc->params == q->params && with_crc->rpc == q->rpc);
       }
     }
   }
-  // The whole input as one line as well.
+  // The whole input as one line as well, and through a framer with a tiny line limit (the
+  // discard path of over-long lines).
   if (auto r = parse_reply(bytes)) exercise_reply(*r);
+  line_framer small(32);
+  small.feed(bytes);
+  check(small.pending() <= 32);
+  while (auto line = small.next())
+    if (*line) check((*line)->size() <= 32);
+  (void)split_params(bytes);
   return 0;
 }
