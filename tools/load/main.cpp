@@ -273,7 +273,8 @@ int run(const load_options& o) {
                   {"epoch_error_ms", latency_json(clients.epoch_error())},
                   {"unmatched", clients.unmatched()},
                   {"measured_fixes", clients.measured_fixes()}};
-  r["drops"] = {{"seq_gaps", totals.gaps},
+  r["drops"] = {{"fixes_received_whole_run", totals.fixes},
+                {"seq_gaps", totals.gaps},
                 {"gap_events", totals.gap_events},
                 {"out_of_order", totals.out_of_order},
                 {"unparsed", totals.unparsed},
