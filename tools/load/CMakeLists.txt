@@ -18,6 +18,7 @@ add_dependencies(gyrorts-load gyrorts)
 
 # A short run of gyrorts-load itself (needs PostgreSQL: GYRORTS_TEST_DB_URL, set by scripts/test).
 if(GYRORTS_BUILD_TESTS)
+  enable_testing()  # the root enables testing only after this directory
   include(GoogleTest)
   add_executable(load_smoke_test load_smoke_test.cpp)
   target_link_libraries(load_smoke_test PRIVATE PkgConfig::PQXX nlohmann_json::nlohmann_json
