@@ -202,6 +202,20 @@ asio::awaitable<http_response> connection::respond_api(const http_request& req,
     co_return error_response(req, 426, "upgrade_required",
                              "the stream is a WebSocket: send an Upgrade request");
   }
+  if (is_stream) {
+    // What Beast's accept would refuse with a plain-text body, refused here with the JSON error.
+    const auto key = req.find(http::field::sec_websocket_key);
+    if (req.find(http::field::host) == req.end() || key == req.end() || key->value().size() > 24) {
+      co_return error_response(req, 400, "malformed",
+                               "the WebSocket upgrade needs Host and a Sec-WebSocket-Key");
+    }
+    if (req[http::field::sec_websocket_version] != "13") {
+      http_response res = error_response(req, 426, "upgrade_required",
+                                         "the stream speaks WebSocket version 13 only");
+      res.set(http::field::sec_websocket_version, "13");
+      co_return res;
+    }
+  }
   // The access_token query parameter is accepted on the WebSocket upgrade only.
   const std::string_view query_token =
       is_stream ? target.query.get("access_token").value_or("") : std::string_view{};

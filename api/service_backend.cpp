@@ -26,13 +26,15 @@ service_backend::service_backend(asio::any_io_executor blocking_executor,
 
 namespace {
 
-// The call is a parameter, so it lives in the coroutine frame. (A capturing coroutine lambda
-// keeps its captures in the lambda object, which co_spawn moves and destroys while the coroutine
-// still runs: a double free under ASan on every database query.)
+// GCC 12 relocates a class temporary of a co_await expression into the coroutine frame bytewise,
+// so a capturing lambda written inside `co_await blocking(...)` kept a std::string pointing at its
+// old place, and freeing it was a bad-free under ASan (every stream replay; found by
+// tests/badinput). So the callers name their lambda first, blocking() keeps it as a local, and
+// the coroutine here reaches it through a pointer (no class parameter to relocate either).
 template <class T, class F>
-asio::awaitable<result<T>> call_catching(F call) {
+asio::awaitable<result<T>> call_catching(F* call) {
   try {
-    co_return call();
+    co_return (*call)();
   } catch (const std::exception& e) {
     co_return failure(errc::db_unavailable, e.what());
   }
@@ -42,8 +44,8 @@ asio::awaitable<result<T>> call_catching(F call) {
 
 template <class T, class F>
 asio::awaitable<result<T>> service_backend::blocking(F&& call) {
-  co_return co_await asio::co_spawn(
-      blocking_, call_catching<T>(std::decay_t<F>(std::forward<F>(call))), asio::use_awaitable);
+  std::decay_t<F> callable(std::forward<F>(call));
+  co_return co_await asio::co_spawn(blocking_, call_catching<T>(&callable), asio::use_awaitable);
 }
 
 station_view service_backend::view_of(const service::station& s) const {
@@ -84,8 +86,10 @@ asio::awaitable<result<std::vector<service::station_event>>> service_backend::st
   if (!nodes_.find(id))
     co_return failure(errc::unknown_station, "unknown station \"" + std::string(id) + "\"");
   if (!store_.events) co_return failure(errc::db_unavailable, "no database configured");
-  co_return co_await blocking<std::vector<service::station_event>>(
-      [this, station = std::string(id), limit] { return store_.events(station, limit); });
+  auto call = [this, station = std::string(id), limit] {
+    return store_.events(station, limit);
+  };
+  co_return co_await blocking<std::vector<service::station_event>>(std::move(call));
 }
 
 asio::awaitable<result<std::string>> service_backend::command(const command_request& request) {
@@ -155,8 +159,10 @@ asio::awaitable<result<std::vector<service::setup_record>>> service_backend::set
   if (station && !nodes_.find(*station))
     co_return failure(errc::unknown_station, "unknown station \"" + *station + "\"");
   if (!store_.setups) co_return failure(errc::db_unavailable, "no database configured");
-  co_return co_await blocking<std::vector<service::setup_record>>(
-      [this, station] { return store_.setups(station); });
+  auto call = [this, station] {
+    return store_.setups(station);
+  };
+  co_return co_await blocking<std::vector<service::setup_record>>(std::move(call));
 }
 
 asio::awaitable<result<std::vector<service::fix>>> service_backend::tracks(
@@ -164,8 +170,10 @@ asio::awaitable<result<std::vector<service::fix>>> service_backend::tracks(
   if (!nodes_.items()->target(query.target))
     co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");
   if (!store_.tracks) co_return failure(errc::db_unavailable, "no database configured");
-  co_return co_await blocking<std::vector<service::fix>>(
-      [this, query] { return store_.tracks(query); });
+  auto call = [this, query] {
+    return store_.tracks(query);
+  };
+  co_return co_await blocking<std::vector<service::fix>>(std::move(call));
 }
 
 asio::awaitable<result<nlohmann::json>> service_backend::analysis(const analysis_query& query) {
@@ -200,10 +208,10 @@ asio::awaitable<result<std::vector<service::fix>>> service_backend::fixes_since(
   if (!nodes_.find(station))
     co_return failure(errc::unknown_station, "unknown station \"" + std::string(station) + "\"");
   if (!store_.fixes_since) co_return std::vector<service::fix>{};
-  co_return co_await blocking<std::vector<service::fix>>(
-      [this, s = std::string(station), since_seq, limit] {
-        return store_.fixes_since(s, since_seq, limit);
-      });
+  auto call = [this, s = std::string(station), since_seq, limit] {
+    return store_.fixes_since(s, since_seq, limit);
+  };
+  co_return co_await blocking<std::vector<service::fix>>(std::move(call));
 }
 
 std::string service_backend::crs() {
