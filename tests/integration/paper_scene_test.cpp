@@ -91,17 +91,22 @@ TEST(PaperScene, BacksightGivesThePapersRelativeError) {
   ASSERT_FALSE(run.setups.empty());
   EXPECT_EQ(run.setups.front().method, "backsight");
   expect_sequence_never_repeats(run.fixes);
-  // The scene's gyro is 50" off the constant the config assumes, with 5" of scatter per run. An
-  // orientation error rotates the target about BS1, so relative RMSE = tan(50" +- 3*5"), the
-  // paper's 2.3-2.6e-4 order; the ellipse's gyro estimate (Table 4) recovers the 50".
-  const double expected = std::tan(geo::arcsec_to_rad(50.0));
-  const double spread = geo::arcsec_to_rad(15.0);
+  // The scene's gyro is off the constant the config assumes by (true - assumed), with a scatter per
+  // run. An orientation error rotates the target about BS1, so relative RMSE = tan(offset +- 3
+  // sigma), the paper's 2.3-2.6e-4; the ellipse's gyro estimate (Table 4) recovers the offset.
+  const auto scene = read_json(std::string(GYRORTS_SOURCE_DIR) + "/config/scenes/paper-2023.json");
+  const auto config = read_json(std::string(GYRORTS_SOURCE_DIR) + "/config/paper-2023.json");
+  const double offset_arcsec = scene.at("gyro").at("true_constant_arcsec").get<double>() -
+                               config.at("stations").at(0).at("gyro_constant_arcsec").get<double>();
+  const double spread_arcsec = 3.0 * scene.at("gyro").at("run_sigma_arcsec").get<double>();
+  const double expected = std::tan(geo::arcsec_to_rad(offset_arcsec));
+  const double spread = geo::arcsec_to_rad(spread_arcsec);
   double previous_distance = 0.0;
   for (const auto& [id, a] : run.per_target) {
     SCOPED_TRACE(id);
     EXPECT_GE(a.n, fixes_per_target);
     EXPECT_NEAR(a.relative_rmse, expected, spread);
-    EXPECT_NEAR(a.gyro_error_arcsec, 50.0, 15.0);
+    EXPECT_NEAR(a.gyro_error_arcsec, offset_arcsec, spread_arcsec);
     // The vertical is not affected by the gyro: millimetres, as in Table 2.
     EXPECT_LT(a.rmse_height, 0.004);
     EXPECT_GT(a.distance_from_control_point, previous_distance - 20.0);

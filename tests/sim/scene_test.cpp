@@ -41,7 +41,7 @@ TEST(Scene, ShippedScenesLoad) {
   EXPECT_NEAR(paper.rts.distance_sigma_ppm, 1.0, 1e-15);
   EXPECT_NEAR(paper.rts.coordinate_resolution, 0.001, 1e-15);
   EXPECT_NEAR(geo::rad_to_arcsec(paper.gyro.reported_sigma), 90.0, 1e-9);
-  EXPECT_NEAR(geo::rad_to_arcsec(paper.gyro.true_constant - paper.gyro.nominal_constant), 50.0,
+  EXPECT_NEAR(geo::rad_to_arcsec(paper.gyro.true_constant - paper.gyro.nominal_constant), 45.0,
               1e-9);
 }
 

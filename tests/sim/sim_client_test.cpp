@@ -115,14 +115,16 @@ TEST(SimClient, PaperExperimentThroughTheProjectsClient) {
   ASSERT_TRUE(seek) << seek.error().message();
   EXPECT_EQ(seek->duration, std::chrono::milliseconds(300000));
 
-  // The service's orientation from the gyro (Eq. 2) with the certificate's constant: 50" off.
+  // The service's orientation from the gyro (Eq. 2) with the certificate's constant: off by the
+  // difference between the gyro's true constant and the certificate's.
   const auto truth = test::http(sim.control_port(), "GET", "/truth").body;
   const geo::grid_point station{truth["station"]["northing"], truth["station"]["easting"],
                                 truth["station"]["height"]};
   const double omega_true = truth["station"]["orientation_rad"];
   const double omega = geo::orientation_from_gyro(
       seek->hz, seek->gyro_azimuth, s.gyro.nominal_constant, test::convergence_for(s, station));
-  EXPECT_NEAR(geo::rad_to_arcsec(geo::angle_difference(omega, omega_true)), -50.0,
+  EXPECT_NEAR(geo::rad_to_arcsec(geo::angle_difference(omega, omega_true)),
+              -geo::rad_to_arcsec(s.gyro.true_constant - s.gyro.nominal_constant),
               4.0 * geo::rad_to_arcsec(s.gyro.run_sigma));
 
   std::vector<drivers::measurement> got;
