@@ -281,6 +281,7 @@ int run(const load_options& o) {
                 {"clients_connected", totals.connected},
                 {"clients_closed_early", totals.closed_early},
                 {"close_reasons", totals.close_reasons},
+                {"first_close_after_s", totals.first_close_after_s},
                 {"service_dropped_clients",
                  static_cast<std::uint64_t>(metric_sum(m1, "gyrorts_websocket_dropped_total"))}};
   r["store"] = store;

@@ -87,6 +87,7 @@ stream_clients::~stream_clients() {
 }
 
 void stream_clients::start() {
+  started_ = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < clients_.size(); ++i) {
     asio::co_spawn(
         io_,
@@ -122,6 +123,9 @@ void stream_clients::start() {
             if (ec) {
               if (!stopping_.load()) {
                 s.closed_early = true;
+                s.closed_after_s =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - started_)
+                        .count();
                 const auto& r = c->ws.reason();
                 s.close_reason =
                     ec.message() + (r.code != 0
@@ -221,6 +225,8 @@ stream_totals stream_clients::totals() const {
     t.connected += s.connected ? 1 : 0;
     t.closed_early += s.closed_early ? 1 : 0;
     if (!s.close_reason.empty()) t.close_reasons.push_back(s.close_reason);
+    if (s.closed_early && (t.first_close_after_s < 0 || s.closed_after_s < t.first_close_after_s))
+      t.first_close_after_s = s.closed_after_s;
   }
   return t;
 }

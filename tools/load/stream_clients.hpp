@@ -8,6 +8,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,6 +21,7 @@ struct client_stats {
   bool connected = false;
   bool closed_early = false;  // the connection ended before stop()
   std::string close_reason;   // close code and reason, or the error
+  double closed_after_s = 0;  // closed early: seconds after the clients started
   std::uint64_t fixes = 0;    // fix frames received (whole run)
   std::uint64_t states = 0;   // state frames received
   std::uint64_t gaps = 0;     // seqs missing between consecutive fixes of a station
@@ -32,6 +34,7 @@ struct client_stats {
 struct stream_totals {
   std::uint64_t fixes = 0, states = 0, gaps = 0, gap_events = 0, out_of_order = 0, unparsed = 0;
   std::uint64_t connected = 0, closed_early = 0;
+  double first_close_after_s = -1;  // -1: none closed early
   std::vector<std::string> close_reasons;
 };
 
@@ -73,6 +76,7 @@ class stream_clients {
   std::vector<client_stats> stats_;
   std::vector<std::shared_ptr<client>> clients_;
   std::thread thread_;
+  std::chrono::steady_clock::time_point started_;
   std::atomic<bool> measuring_{false};
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> handshakes_{0};
