@@ -7,9 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace gyrorts::testing {
 namespace {
@@ -75,6 +78,28 @@ run_result run_paper_scene(const std::string& method) {
   return out;
 }
 
+// The paper's printed relative RMSE per target (Table 2, shared/data/paper-tables.csv), 1e-4.
+std::map<std::string, double> paper_relative_rmse() {
+  std::ifstream in(std::string(GYRORTS_SHARED_DIR) + "/data/paper-tables.csv");
+  std::string line, header;
+  std::map<std::string, double> out;
+  std::vector<std::string> columns;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (columns.empty()) {
+      columns = cells;
+      continue;
+    }
+    const auto at = std::find(columns.begin(), columns.end(), "relative_rmse_1e-4");
+    const auto i = static_cast<std::size_t>(at - columns.begin());
+    if (at != columns.end() && i < cells.size()) out[cells[0]] = std::stod(cells[i]);
+  }
+  return out;
+}
+
 void expect_sequence_never_repeats(const std::vector<service::fix>& fixes) {
   std::set<std::int64_t> seen;
   std::int64_t last = 0;
@@ -112,8 +137,20 @@ TEST(PaperScene, BacksightGivesThePapersRelativeError) {
     EXPECT_GT(a.distance_from_control_point, previous_distance - 20.0);
     previous_distance = a.distance_from_control_point;
   }
-  // And the horizontal error grows with the distance from BS1 (Table 2).
-  EXPECT_LT(run.per_target.at("508-1").rmse_3d, run.per_target.at("508-4").rmse_3d);
+  // Within the range of the paper's own relative RMSEs (Table 2) ...
+  const auto paper = paper_relative_rmse();
+  ASSERT_EQ(paper.size(), paper_targets.size());
+  const auto [lo, hi] = std::minmax_element(
+      paper.begin(), paper.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  for (const auto& [id, a] : run.per_target) {
+    EXPECT_GE(a.relative_rmse * 1e4, lo->second) << id;
+    EXPECT_LE(a.relative_rmse * 1e4, hi->second) << id;
+  }
+  // ... and the error grows with the distance from BS1 from target to target, as in Table 2.
+  for (std::size_t i = 1; i < paper_targets.size(); ++i)
+    EXPECT_LT(run.per_target.at(paper_targets[i - 1]).rmse_3d,
+              run.per_target.at(paper_targets[i]).rmse_3d)
+        << paper_targets[i];
 }
 
 TEST(PaperScene, FreeStationOnTwoControlPointsRemovesTheGyroError) {
