@@ -25,6 +25,11 @@ namespace gyrorts::load {
 class epoch_index {
  public:
   explicit epoch_index(std::size_t stations);
+  // Now on the simulators' axis (steady clock, as UTC microseconds): what a fix's receipt is
+  // stamped with, so that wall-clock steps or slews do not enter the end-to-end latency.
+  std::int64_t now_utc_us() const {
+    return reference_.to_utc(reference_.now()).time_since_epoch().count();
+  }
   void add(std::size_t station, std::int64_t utc_us);
   // The epoch nearest to `t_us` within `tolerance_us`, if any.
   std::optional<std::int64_t> nearest(std::size_t station, std::int64_t t_us,
@@ -38,6 +43,7 @@ class epoch_index {
     std::uint64_t written = 0;
   };
   std::vector<std::unique_ptr<station_ring>> rings_;
+  sim::time_base reference_;  // booted with the first simulator, as each simulator's own
 };
 
 struct farm_options {

@@ -156,9 +156,7 @@ bool stream_clients::wait_connected(std::chrono::seconds timeout) {
 
 void stream_clients::on_message(client_stats& s, std::string_view text) {
   // Taken first: what the latency ends at.
-  const std::int64_t now_us = std::chrono::duration_cast<std::chrono::microseconds>(
-                                  std::chrono::system_clock::now().time_since_epoch())
-                                  .count();
+  const std::int64_t now_us = epochs_.now_utc_us();
   if (text.find("\"type\":\"fix\"") == std::string_view::npos) {
     ++s.states;
     return;
