@@ -50,7 +50,7 @@ double metric_sum(const std::string& text, const std::string& name) {
     if (pos < text.size() && text[pos] != '{' && text[pos] != ' ') continue;
     const auto eol = text.find('\n', pos);
     const auto sp = text.rfind(' ', eol);
-    if (sp != std::string::npos && sp > pos) sum += std::stod(text.substr(sp + 1, eol - sp - 1));
+    if (sp != std::string::npos && sp >= pos) sum += std::stod(text.substr(sp + 1, eol - sp - 1));
   }
   return sum;
 }
