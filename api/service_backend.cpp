@@ -40,6 +40,29 @@ asio::awaitable<result<T>> call_catching(F* call) {
   }
 }
 
+// Well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
+bool valid_utf8(std::string_view s) {
+  static constexpr std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned c = static_cast<unsigned char>(s[i]);
+    const std::size_t n = c < 0x80           ? 1
+                          : (c >> 5) == 0x6  ? 2
+                          : (c >> 4) == 0xE  ? 3
+                          : (c >> 3) == 0x1E ? 4
+                                             : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    std::uint32_t cp = n == 1 ? c : c & (0x7Fu >> n);
+    for (std::size_t k = 1; k < n; ++k) {
+      const unsigned cc = static_cast<unsigned char>(s[i + k]);
+      if ((cc & 0xC0u) != 0x80u) return false;
+      cp = (cp << 6) | (cc & 0x3Fu);
+    }
+    if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += n;
+  }
+  return true;
+}
+
 }  // namespace
 
 template <class T, class F>
@@ -169,6 +192,10 @@ asio::awaitable<result<std::vector<service::fix>>> service_backend::tracks(
     const track_query& query) {
   if (!nodes_.items()->target(query.target))
     co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");
+  // The station filter goes to the database as text: not UTF-8, PostgreSQL refuses the query
+  // and the answer would be a 503 (found by tests/badinput).
+  if (query.station && !valid_utf8(*query.station))
+    co_return failure(errc::malformed, "the station filter is not valid UTF-8");
   if (!store_.tracks) co_return failure(errc::db_unavailable, "no database configured");
   auto call = [this, query] {
     return store_.tracks(query);

@@ -118,11 +118,24 @@ inline bool is_operator(const fuzz_request& r) {
   return false;
 }
 
-inline std::size_t depth_of(const json& v) {
-  if (!v.is_structured()) return 0;
-  std::size_t d = 0;
-  for (const auto& c : v) d = std::max(d, depth_of(c));
-  return d + 1;
+// The deepest nesting of brackets outside strings (a scan, so that it needs no recursion).
+inline std::size_t nesting_of(const std::string& text) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
 }
 
 // What a PUT of `body` must store, if anything: the validated list (docs/api.md and
@@ -130,11 +143,10 @@ inline std::size_t depth_of(const json& v) {
 // references kept).
 inline std::optional<json> accepted_list(const std::string& body, const std::string& key) {
   if (body.find_first_not_of(" \t\r\n") == std::string::npos) return std::nullopt;
-  // Nesting is checked before parsing: the bracket count bounds what nlohmann would recurse on.
-  std::size_t brackets = 0;
-  for (const char c : body) brackets += (c == '[' || c == '{') ? 1 : 0;
+  // At most 64 levels (docs/api.md); checked before parsing.
+  if (nesting_of(body) > 64) return std::nullopt;
   auto doc = json::parse(body, nullptr, false);
-  if (doc.is_discarded() || (brackets > 64 && depth_of(doc) > 64)) return std::nullopt;
+  if (doc.is_discarded()) return std::nullopt;
   if (doc.is_object()) {
     if (doc.size() != 1 || !doc.contains(key)) return std::nullopt;
     doc = json(doc.at(key));

@@ -40,9 +40,10 @@ fuzz_request next_request(request_generator& g, const json& control_points, cons
     r.kind = cps ? "put control_points" : "put targets";
     r.method = g.chance(15) ? "POST" : "PUT";
     r.target = cps ? "/api/v1/control_points" : "/api/v1/targets";
-    if (g.chance(20)) r.target += g.query();
+    // A query the route ignores (awkward queries on these paths come with the route kind).
+    if (g.chance(20)) r.target += "?x=" + std::to_string(g.below(1000));
     json list = g.mutate(cps ? control_points : targets, g.below(4));
-    if (g.chance(4)) {
+    if (g.chance(4) && list.is_array()) {
       // A new item that may well be valid.
       json extra = (cps ? control_points : targets).at(0);
       extra["id"] = "fuzz-" + std::to_string(g.below(50));
@@ -209,7 +210,8 @@ TEST(rest_fuzz, random_and_mutated_requests_against_the_running_service) {
     if (a.status == 101) {
       // An accepted upgrade: garbage frames (reserved bits set) must make the server close.
       ++t.upgrades;
-      std::string garbage = gen.bytes(64, false);
+      // At least 15 bytes after the first, so that the longest frame header is complete.
+      std::string garbage = gen.bytes(48, false) + std::string(15, '\x7f');
       garbage.insert(garbage.begin(), static_cast<char>(0xF0 | gen.below(16)));
       if (!client.send_and_expect_close(garbage, 10s)) {
         ++failures;
