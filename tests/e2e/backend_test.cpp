@@ -15,7 +15,7 @@ std::string command_body(const std::string& command) {
   return json{{"command", command}}.dump();
 }
 
-TEST(E2eBackend, HealthStationsAndCommands) {
+TEST(E2EBackend, HealthStationsAndCommands) {
   single_site site;
   const auto port = site.serve->port;
   ASSERT_TRUE(site.flowing(20, seconds(120))) << "never started tracking";
@@ -61,7 +61,9 @@ TEST(E2eBackend, HealthStationsAndCommands) {
   const auto scene =
       read_json_file(std::filesystem::path(GYRORTS_SOURCE_DIR) / "config/scenes/demo-face.json");
   EXPECT_EQ(s["instrument"]["name"], scene["instrument"]["name"]);
-  EXPECT_EQ(s["instrument"]["serial"].dump(), scene["instrument"]["serial"].dump());
+  const auto& serial = s["instrument"]["serial"];
+  EXPECT_EQ(serial.is_string() ? serial.get<std::string>() : serial.dump(),
+            scene["instrument"]["serial"].dump());
   EXPECT_EQ(http_get(port, "/api/v1/stations/no-such-station", viewer_token).status, 404);
 
   // Commands: 401 without a token, 403 for a viewer, 200 with the new state, 409 naming it.
@@ -94,13 +96,14 @@ TEST(E2eBackend, HealthStationsAndCommands) {
       http_get(port, "/api/v1/stations/" + site.station + "/events?limit=10000", viewer_token);
   ASSERT_EQ(events.status, 200);
   int operator_commands = 0;
-  for (const auto& e : events.doc()["events"])
+  const auto event_list = events.doc()["events"];
+  for (const auto& e : event_list)
     if (e.value("kind", "") == "command" && e.value("role", "") == "operator") ++operator_commands;
   EXPECT_GE(operator_commands, 4) << events.body;
   EXPECT_EQ(site.serve->stop(), 0);
 }
 
-TEST(E2eBackend, SetupsEventsTracksAndAnalysisFromPostgres) {
+TEST(E2EBackend, SetupsEventsTracksAndAnalysisFromPostgres) {
   site_options o;
   o.static_target = true;
   single_site site(o);
@@ -136,7 +139,8 @@ TEST(E2eBackend, SetupsEventsTracksAndAnalysisFromPostgres) {
       http_get(port, "/api/v1/stations/" + site.station + "/events?limit=10000", viewer_token);
   ASSERT_EQ(events.status, 200);
   std::vector<std::string> stored_states;
-  for (const auto& e : events.doc()["events"])
+  const auto event_list = events.doc()["events"];
+  for (const auto& e : event_list)
     if (e.value("kind", "") == "state_change") stored_states.push_back(e["state"]);
   const auto streamed_states = states_of(site.ws->messages(), site.station);
   ASSERT_GE(stored_states.size(), streamed_states.size());

@@ -4,6 +4,8 @@
 // run through a container wrapper.
 #include "tests/e2e/e2e_harness.hpp"
 
+#include <set>
+
 namespace gyrorts::e2e {
 namespace {
 
@@ -35,6 +37,7 @@ void kill_and_restart(const std::string& first_url, const char* label) {
   const auto url = db_url();
   const int rounds = fault_long() ? 3 : 1;
   std::vector<std::int64_t> all_lost;
+  std::vector<std::pair<std::int64_t, std::int64_t>> skipped;  // (last seen, first after restart)
   for (int round = 0; round < rounds; ++round) {
     ASSERT_TRUE(site.flowing(100, seconds(150))) << "not tracking";
     // What PostgreSQL confirmed just before the kill must survive it.
@@ -49,10 +52,23 @@ void kill_and_restart(const std::string& first_url, const char* label) {
     site.start(url);  // same journal, now with the database
     ASSERT_TRUE(site.flowing(40, seconds(150))) << "not tracking after the restart";
     const auto after = site.fixes();
-    // The restarted station goes on above every seq it stored or journalled.
-    EXPECT_GT(after.front()["seq"].get<std::int64_t>(), 0);
-    ASSERT_TRUE(
-        stored_up_to(url, site.station, after.front()["seq"].get<std::int64_t>() - 1, seconds(60)))
+    // The restarted station set up again: that set-up is stored under the id its fixes carry.
+    const auto killed_us = iso_to_us(seen.back()["t"]);
+    EXPECT_TRUE(eventually(
+        [&] {
+          const auto setups =
+              http_get(site.serve->port, "/api/v1/setups?station=" + site.station, viewer_token)
+                  .doc()["setups"];
+          for (const auto& su : setups)
+            if (su["id"] == after.back()["setup"] && iso_to_us(su["t"]) > killed_us) return true;
+          return false;
+        },
+        seconds(10)))
+        << "set-up " << after.back()["setup"] << " of the restarted station is not stored";
+    // The restarted station goes on above every seq the killed run may have published.
+    EXPECT_GT(after.front()["seq"].get<std::int64_t>(), seen.back()["seq"].get<std::int64_t>());
+    ASSERT_TRUE(eventually([&] { return metric(site.serve->port, "gyrorts_db_queue_depth") == 0; },
+                           seconds(60), std::chrono::milliseconds(250)))
         << "the journal was not replayed";
     std::map<std::int64_t, std::int64_t> stored_now;
     for (const auto& r : db_fixes(url, site.station)) stored_now[r.seq] = r.measured_us;
@@ -68,6 +84,8 @@ void kill_and_restart(const std::string& first_url, const char* label) {
     std::printf(" ); the restarted station began at seq %lld\n",
                 static_cast<long long>(after.front()["seq"].get<std::int64_t>()));
     for (const auto s : lost) all_lost.push_back(s);
+    skipped.emplace_back(seen.back()["seq"].get<std::int64_t>(),
+                         after.front()["seq"].get<std::int64_t>());
     // The documented bound: the queue and the batch in hand, 2 x queue_capacity.
     EXPECT_LE(lost.size(), 2u * queue_capacity);
     // In steady operation about one batch interval (100 ms) and a commit: a second at most.
@@ -79,18 +97,27 @@ void kill_and_restart(const std::string& first_url, const char* label) {
   EXPECT_EQ(site.serve->stop(), 0);
   // The last run, stopped gracefully, stored everything it streamed.
   expect_stored_as_streamed(url, site.station, site.fixes());
-  // The only gaps are the fixes lost in the kill(s); no seq is stored twice.
+  // The only gaps: the fixes lost in the kill(s), and the seqs a restart skipped so as not to
+  // reuse one that may have been published (the rest of the durable seq reserve).
   const auto a = audit(db_fixes(url, site.station));
   EXPECT_TRUE(a.repeated.empty());
-  std::sort(all_lost.begin(), all_lost.end());
-  EXPECT_EQ(a.missing, all_lost);
+  std::set<std::int64_t> missing(a.missing.begin(), a.missing.end());
+  for (const auto s : all_lost) EXPECT_TRUE(missing.count(s)) << "lost seq " << s << " reused";
+  for (const auto m : a.missing) {
+    bool explained = std::find(all_lost.begin(), all_lost.end(), m) != all_lost.end();
+    for (const auto& [last, first] : skipped) explained = explained || (m > last && m < first);
+    ASSERT_TRUE(explained) << "seq " << m << " missing in PostgreSQL";
+  }
+  for (const auto& [last, first] : skipped)
+    std::printf("%s: the restart skipped seqs %lld..%lld\n", label,
+                static_cast<long long>(last + 1), static_cast<long long>(first - 1));
 }
 
-TEST(E2eFaultKill, SigkillWithTheDatabaseUpLosesOnlyTheWindow) {
+TEST(E2EFaultKill, SigkillWithTheDatabaseUpLosesOnlyTheWindow) {
   kill_and_restart(db_url(), "database up");
 }
 
-TEST(E2eFaultKill, SigkillWithTheDatabaseDownKeepsTheJournal) {
+TEST(E2EFaultKill, SigkillWithTheDatabaseDownKeepsTheJournal) {
   // Port 1 on loopback: nothing listens; every fix goes to the journal until the restart.
   kill_and_restart("postgresql://postgres@127.0.0.1:1/gyrorts?connect_timeout=2", "database down");
 }

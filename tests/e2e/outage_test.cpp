@@ -38,7 +38,7 @@ struct restart_guard {
   }
 };
 
-TEST(E2eFaultOutage, PostgresDownThirtySecondsAt20HzEverySeqOnce) {
+TEST(E2EFaultOutage, PostgresDownThirtySecondsAt20HzEverySeqOnce) {
   const auto outage = seconds(fault_long() ? 120 : 30);
   single_site site;
   const auto port = site.serve->port;

@@ -9,7 +9,7 @@ namespace {
 
 using std::chrono::seconds;
 
-TEST(E2eStream, SinceReplaysFromTheDatabaseWithoutGapOrDuplicate) {
+TEST(E2EStream, SinceReplaysFromTheDatabaseWithoutGapOrDuplicate) {
   site_options o;
   o.api = {{"replay_memory", 16}};
   single_site site(o);
@@ -36,7 +36,7 @@ TEST(E2eStream, SinceReplaysFromTheDatabaseWithoutGapOrDuplicate) {
   EXPECT_EQ(site.serve->stop(), 0);
 }
 
-TEST(E2eStream, TwoStationsOneFaultedTheOtherUnaffected) {
+TEST(E2EStream, TwoStationsOneFaultedTheOtherUnaffected) {
   scratch_dir dir;
   const auto a = unique_id("a"), b = unique_id("b"), target = unique_id("tg");
   sim_process sim_a(dir, "sim-a", demo_scene()), sim_b(dir, "sim-b", demo_scene());
@@ -50,6 +50,7 @@ TEST(E2eStream, TwoStationsOneFaultedTheOtherUnaffected) {
   const auto a_before = fixes_of(ws.messages(), a).size();
   const auto b_before = fixes_of(ws.messages(), b).size();
   const auto states_before = states_of(ws.messages(), a).size();
+  const auto b_states_before = states_of(ws.messages(), b).size();
 
   // Station a's link drops: it sets up again; b keeps tracking throughout.
   ASSERT_EQ(sim_a.control("/fault/drop"), 200);
@@ -59,7 +60,7 @@ TEST(E2eStream, TwoStationsOneFaultedTheOtherUnaffected) {
   const auto a_resumed = fixes_of(ws.messages(), a);
   EXPECT_GT(a_resumed.back()["setup"].get<int>(), a_resumed.front()["setup"].get<int>())
       << "station a should set up again after losing its link";
-  for (const auto& s : states_of(ws.messages(), b)) EXPECT_EQ(s, "tracking") << "station b moved";
+  EXPECT_EQ(states_of(ws.messages(), b).size(), b_states_before) << "station b changed state";
   const auto b_fixes = fixes_of(ws.messages(), b);
   ASSERT_GT(b_fixes.size(), b_before + 20);
   const auto b_seqs = seqs_of(b_fixes);
@@ -77,7 +78,8 @@ TEST(E2eStream, TwoStationsOneFaultedTheOtherUnaffected) {
       http_get(serve.port, "/api/v1/tracks?target=" + target + "&station=" + b + "&limit=100000",
                viewer_token);
   ASSERT_EQ(tracks.status, 200);
-  for (const auto& f : tracks.doc()["fixes"]) ASSERT_EQ(f["station"], b);
+  const auto b_track = tracks.doc()["fixes"];
+  for (const auto& f : b_track) ASSERT_EQ(f["station"], b);
   EXPECT_EQ(serve.stop(), 0);
   for (const auto& s : {a, b}) {
     const auto au = audit(db_fixes(db_url(), s));
