@@ -4,7 +4,12 @@
 #include "service/store/db_sink.hpp"
 #include "service/store/pg_util.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -17,6 +22,25 @@ writer_options checked(writer_options o) {
   if (o.batch_rows == 0 || o.queue_capacity == 0 || o.replay_rows == 0)
     throw std::invalid_argument("fix_writer: batch_rows, queue_capacity, replay_rows must be > 0");
   return o;
+}
+
+// Makes `file` (created empty, or removed) and its directory entry durable; best effort.
+void sync_path(const std::filesystem::path& file, bool create) {
+  if (create) {
+    std::ofstream(file).put('\n');
+    if (const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+      ::fsync(fd);
+      ::close(fd);
+    }
+  } else {
+    std::error_code ec;
+    std::filesystem::remove(file, ec);
+  }
+  if (const int dfd = ::open(file.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+      dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 }  // namespace
@@ -42,6 +66,13 @@ fix_writer::fix_writer(writer_options options)
   // Both halves of the double buffer hold a full queue without reallocating: push_back is O(1)
   // (untouched pages of the reservation cost no memory).
   queue_.fixes.reserve(opt_.queue_capacity);
+  // A run that ended without stop() (SIGKILL, crash) may have published seqs it never stored; so
+  // until this run stops cleanly, max_seq() answers at least the durable ceiling and a restarted
+  // station never gives such a seq to another fix (a gap instead of a reuse).
+  const auto marker = opt_.journal_dir / "clean-stop";
+  unclean_start_ =
+      std::filesystem::exists(opt_.journal_dir / "seq-ceiling") && !std::filesystem::exists(marker);
+  sync_path(marker, false);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -105,7 +136,10 @@ void fix_writer::stop() {
     stopping_ = true;
   }
   cv_.notify_one();
-  if (thread_.joinable()) thread_.join();
+  if (thread_.joinable()) {
+    thread_.join();
+    sync_path(opt_.journal_dir / "clean-stop", true);
+  }
 }
 
 void fix_writer::set_error(const std::string& what) {
@@ -163,6 +197,11 @@ bool fix_writer::write_to_db(const batch& b, bool replayed) {
 }
 
 void fix_writer::write_to_journal(const batch& b) {
+  try {
+    ceiling_.cover(b.fixes);
+  } catch (const std::exception& e) {
+    set_error(std::string("cannot save the seq ceiling: ") + e.what());
+  }
   try {
     journal_.append(b.fixes, b.events, b.setups);
   } catch (const std::exception& e) {
@@ -306,7 +345,8 @@ std::int64_t fix_writer::max_seq(const std::string& station) const {
     } catch (const std::exception&) {  // the database is down: the ceiling stands in for it
     }
   }
-  if (const auto c = ceiling_.get(station); c && !from_db) best = std::max(best, *c);
+  if (const auto c = ceiling_.get(station); c && (!from_db || unclean_start_))
+    best = std::max(best, *c);
   return best;
 }
 

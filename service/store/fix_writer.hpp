@@ -86,7 +86,8 @@ class fix_writer {
   writer_stats stats() const;
 
   // The highest seq of `station` anywhere: submitted to this writer, in the journal, or in the
-  // database; while the database is down, the durable seq ceiling stands in for it. 0 if none.
+  // database; while the database is down, and after a previous run that did not stop() (a crash
+  // may have published seqs it never stored), also the durable seq ceiling. 0 if none.
   std::int64_t max_seq(const std::string& station) const;
   // The highest set-up id of `station` queued, in the journal or in the database (0 if none; the
   // journal and the queue only while the database is down).
@@ -127,6 +128,7 @@ class fix_writer {
   bool stopped_ = false;
   bool writing_ = false;  // the thread holds a batch it has not yet committed or journaled
   std::unordered_map<std::string, std::int64_t> submitted_max_;
+  bool unclean_start_ = false;  // the previous run did not stop(): max_seq() includes the ceiling
 
   std::unique_ptr<connection_state> conn_;  // writer thread only
   std::chrono::steady_clock::time_point next_connect_{};
