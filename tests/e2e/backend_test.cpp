@@ -138,15 +138,15 @@ TEST(E2EBackend, SetupsEventsTracksAndAnalysisFromPostgres) {
   const auto events =
       http_get(port, "/api/v1/stations/" + site.station + "/events?limit=10000", viewer_token);
   ASSERT_EQ(events.status, 200);
-  std::vector<std::string> stored_states;
+  // Every event (state changes, commands, faults) is a state message on the stream and a row.
+  std::vector<std::pair<std::string, std::string>> stored, stream_states;
   const auto event_list = events.doc()["events"];
-  for (const auto& e : event_list)
-    if (e.value("kind", "") == "state_change") stored_states.push_back(e["state"]);
-  const auto streamed_states = states_of(site.ws->messages(), site.station);
-  ASSERT_GE(stored_states.size(), streamed_states.size());
-  EXPECT_TRUE(std::equal(streamed_states.begin(), streamed_states.end(), stored_states.begin()))
-      << events.body;
-  EXPECT_EQ(stored_states.back(), "tracking");
+  for (const auto& e : event_list) stored.emplace_back(e["state"], e["reason"]);
+  for (const auto& m : site.ws->messages())
+    if (m.value("type", "") == "state") stream_states.emplace_back(m["state"], m["reason"]);
+  EXPECT_EQ(stored, stream_states) << events.body;
+  ASSERT_FALSE(stream_states.empty());
+  EXPECT_EQ(stream_states.back().first, "set_up");  // after the stop above
 
   // Tracks: oldest first, each fix exactly as the stream sent it.
   const auto tracks = http_get(

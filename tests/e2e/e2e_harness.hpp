@@ -295,12 +295,15 @@ class single_site {
 
 // After a graceful stop: every seq 1..max of the station stored exactly once, at least as far as
 // the stream went, and each streamed fix stored with the epoch and position it was streamed with.
+// `contiguous` false: gaps are checked by the caller (after a SIGKILL, seqs are skipped).
 inline void expect_stored_as_streamed(const std::string& url, const std::string& station,
-                                      const std::vector<json>& streamed) {
+                                      const std::vector<json>& streamed, bool contiguous = true) {
   const auto rows = db_fixes(url, station);
   const auto a = audit(rows);
-  EXPECT_TRUE(a.missing.empty()) << a.missing.size() << " seqs missing in PostgreSQL, first "
-                                 << (a.missing.empty() ? 0 : a.missing.front());
+  if (contiguous) {
+    EXPECT_TRUE(a.missing.empty()) << a.missing.size() << " seqs missing in PostgreSQL, first "
+                                   << (a.missing.empty() ? 0 : a.missing.front());
+  }
   EXPECT_TRUE(a.repeated.empty()) << a.repeated.size() << " seqs stored twice";
   const auto seqs = seqs_of(streamed);
   EXPECT_EQ(check_increasing(seqs), "");

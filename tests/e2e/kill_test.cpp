@@ -96,7 +96,7 @@ void kill_and_restart(const std::string& first_url, const char* label) {
   }
   EXPECT_EQ(site.serve->stop(), 0);
   // The last run, stopped gracefully, stored everything it streamed.
-  expect_stored_as_streamed(url, site.station, site.fixes());
+  expect_stored_as_streamed(url, site.station, site.fixes(), false);
   // The only gaps: the fixes lost in the kill(s), and the seqs a restart skipped so as not to
   // reuse one that may have been published (the rest of the durable seq reserve).
   const auto a = audit(db_fixes(url, site.station));
