@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace gyrorts::geocom {
@@ -39,6 +40,9 @@ struct config {
   timeouts timeout;
   // The smallest delay between a measurement's epoch and the reply's arrival; see time_mapper.
   std::chrono::milliseconds latency{0};
+  // The same in tracking, from the distance's epoch (taken before the angles) to the reply; unset:
+  // `latency`.
+  std::optional<std::chrono::milliseconds> tracking_latency;
 
   std::chrono::milliseconds connect_timeout{3000};
   std::chrono::milliseconds reconnect_initial{250};  // backoff doubles up to reconnect_max

@@ -211,7 +211,9 @@ asio::awaitable<result<drivers::measurement>> geocom_instrument::measure() {
     m.measured_at = times_.without_instrument_time(m.received_at);
   } else {
     m.slope = full->slope_distance;
-    m.measured_at = times_.map(full->dist_time, m.received_at);
+    m.measured_at =
+        times_.map(full->dist_time, m.received_at,
+                   tracking_ ? cfg.tracking_latency.value_or(cfg.latency) : cfg.latency);
   }
   co_return m;
 }
@@ -225,10 +227,12 @@ asio::awaitable<result<void>> geocom_instrument::start_tracking() {
 
 asio::awaitable<result<void>> geocom_instrument::stop_tracking() {
   const auto t = client_.settings().timeout.normal;
+  // Whatever the answer, measurements from now on start their own distance (TMC_DoMeasure): after
+  // a failed stop, or a reboot that ended tracking unseen, a stale flag would give angles only.
+  tracking_ = false;
   auto stopped =
       co_await simple(tmc_do_measure_request(measure_prg::stop, incline_prg::automatic), t);
   if (!stopped) co_return stopped;
-  tracking_ = false;
   co_return co_await simple(aus_set_user_lock_state_request(false), t);
 }
 

@@ -13,10 +13,11 @@ namespace gyrorts::geocom {
 
 // The instrument stamps measurements with its own millisecond clock (TMC_GetFullMeas: the
 // distance time). For every such reply, receipt − instrument time = clock offset + delay, and
-// the delay is never below the link's smallest latency. The minimum over the last `window`
-// replies therefore tracks offset + smallest delay (and follows slow clock drift); subtracting the
-// configured `latency` (that smallest delay, when known) gives
-//   measured_at = instrument time + min(receipt − instrument time) − latency.
+// the delay is never below its smallest value, the configured `latency` of the reply's kind (in
+// tracking the distance precedes the reply by more than a single measurement's). The minimum of
+// receipt − instrument time − latency over the last `window` replies therefore tracks the offset
+// (and follows slow clock drift):
+//   measured_at = instrument time + min(receipt − instrument time − latency).
 // A reply without an instrument time gets receipt − latency. When the instrument clock jumps
 // back by more than `reset_after` (a reboot), the window starts afresh.
 class time_mapper {
@@ -28,19 +29,25 @@ class time_mapper {
       : latency_(latency), window_(std::max<std::size_t>(window, 1)), reset_after_(reset_after) {}
 
   clock::time_point map(std::chrono::milliseconds instrument_time, clock::time_point received) {
+    return map(instrument_time, received, latency_);
+  }
+
+  // The same for a reply whose smallest delay after its instrument time is `latency`.
+  clock::time_point map(std::chrono::milliseconds instrument_time, clock::time_point received,
+                        std::chrono::milliseconds latency) {
     if (last_instrument_ && instrument_time < *last_instrument_ - reset_after_) reset();
     last_instrument_ = instrument_time;
     const auto instrument = std::chrono::duration_cast<clock::duration>(instrument_time);
-    samples_.push_back(received.time_since_epoch() - instrument);
+    samples_.push_back(received.time_since_epoch() - instrument - latency);
     while (samples_.size() > window_) samples_.pop_front();
-    return clock::time_point(instrument + *offset()) - latency_;
+    return clock::time_point(instrument + *offset());
   }
 
   clock::time_point without_instrument_time(clock::time_point received) const {
     return received - latency_;
   }
 
-  // min(receipt − instrument time) over the window, if any reply was seen.
+  // min(receipt − instrument time − latency) over the window, if any reply was seen.
   std::optional<clock::duration> offset() const {
     if (samples_.empty()) return std::nullopt;
     return *std::min_element(samples_.begin(), samples_.end());

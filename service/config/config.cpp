@@ -91,6 +91,8 @@ instrument_config parse_instrument(const json_reader& r) {
   if (in.parity != "none" && in.parity != "even" && in.parity != "odd")
     throw config_error(r.key_of("parity"), "must be none, even or odd");
   in.latency = millis(r, "latency_ms", in.latency);
+  if (r.has("tracking_latency_ms"))
+    in.tracking_latency = millis(r, "tracking_latency_ms", in.latency);
   in.request_timeout = millis(r, "request_timeout_ms", in.request_timeout);
   in.search_timeout = millis(r, "search_timeout_ms", in.search_timeout);
   in.north_seek_timeout = millis(r, "north_seek_timeout_ms", in.north_seek_timeout);

@@ -74,6 +74,7 @@ struct instrument_config {
   unsigned baud = 115200;
   std::string parity = "none";            // none, even, odd
   std::chrono::milliseconds latency{20};  // reply latency subtracted when no instrument time
+  std::optional<std::chrono::milliseconds> tracking_latency;  // in tracking; unset: latency
   std::chrono::milliseconds request_timeout{3000};
   std::chrono::milliseconds search_timeout{30000};
   std::chrono::milliseconds north_seek_timeout{600000};

@@ -16,6 +16,7 @@ geocom::config geocom_config_of(const station_config& s) {
                   : s.instrument.parity == "even" ? geocom::parity::even
                                                   : geocom::parity::none;
   o.latency = s.instrument.latency;
+  o.tracking_latency = s.instrument.tracking_latency;
   o.timeout.normal = s.instrument.request_timeout;
   o.timeout.positioning = s.instrument.search_timeout;
   o.timeout.fine_adjust = s.instrument.search_timeout;

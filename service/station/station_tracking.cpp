@@ -9,6 +9,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/use_awaitable.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace gyrorts::service {
@@ -19,6 +20,22 @@ namespace {
 
 double seconds_since_epoch(clock::time_point t) {
   return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
+// The full width of the window around a prediction: the configured re-acquisition window, widened
+// to 3 sigma of the predicted horizontal position either side as seen from the station (the
+// prediction's uncertainty grows while the prism is hidden), at most the configured search window.
+double prediction_window(const geo::kalman_state& predicted, const geo::grid_point& station,
+                         double reacquire_window, double search_window) {
+  const auto& c = predicted.covariance;
+  const double horizontal_variance =
+      0.5 * (c(0, 0) + c(1, 1)) +
+      std::sqrt(0.25 * (c(0, 0) - c(1, 1)) * (c(0, 0) - c(1, 1)) + c(0, 1) * c(0, 1));
+  const double distance = std::hypot(predicted.position.northing - station.northing,
+                                     predicted.position.easting - station.easting);
+  if (distance <= 0.0) return std::max(reacquire_window, search_window);
+  const double widened = 2.0 * std::atan2(3.0 * std::sqrt(horizontal_variance), distance);
+  return std::clamp(widened, reacquire_window, std::max(reacquire_window, search_window));
 }
 
 // The instrument reports a lost prism (not a link or protocol problem).
@@ -80,8 +97,11 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
       it != filters_.end() && it->second.initialised() && now_s - it->second.state().t < 180.0) {
     const auto p =
         it->second.predicted_direction(setup, now_s, target->reflector_height, site_.reduction);
-    attempts.push_back(
-        {p.hz, p.v, geo::deg_to_rad(config_.reacquire_window_deg), "prediction", std::nullopt});
+    attempts.push_back({p.hz, p.v,
+                        prediction_window(it->second.state_at(now_s), setup.station,
+                                          geo::deg_to_rad(config_.reacquire_window_deg),
+                                          geo::deg_to_rad(config_.search_window_deg)),
+                        "prediction", std::nullopt});
   }
   const auto expected =
       expect_sight(setup.station, config_.instrument_height, target_expected_position(*target),
@@ -173,7 +193,8 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
   std::optional<std::pair<double, double>> tilt_reference;
   if (level_) tilt_reference = {level_->cross_tilt_rad, level_->length_tilt_rad};
   const double tilt_limit = geo::arcsec_to_rad(config_.tilt_jump_arcsec);
-  while (current(g)) {
+  std::optional<std::string> lost_reason;
+  while (current(g) && !lost_reason) {
     next += period;
     const auto now = std::chrono::steady_clock::now();
     if (next < now) next = now;
@@ -189,13 +210,11 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
         co_return;
       }
       if (is_lost_prism(m.error()) || ++misses >= 3) {
-        reacquiring_ = true;
-        respond(g, station_event_kind::lost, id + ": " + m.error().message());
-        co_return;
+        lost_reason = id + ": " + m.error().message();
+        break;
       }
       continue;
     }
-    misses = 0;
     if (!tilt_reference) tilt_reference = {m->cross_incline, m->length_incline};
     const double jump = std::max(std::abs(m->cross_incline - tilt_reference->first),
                                  std::abs(m->length_incline - tilt_reference->second));
@@ -207,7 +226,16 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
       respond(g, station_event_kind::moved, text);
       co_return;
     }
-    if (!m->slope) continue;
+    // Angles without a distance: the lock is gone (the prism is hidden, say, behind a support
+    // leg) and the telescope reads where it last saw it. That is a miss like a failed reply.
+    if (!m->slope) {
+      if (++misses >= 3) {
+        lost_reason = id + ": no distance in 3 measurements";
+        break;
+      }
+      continue;
+    }
+    misses = 0;
     const geo::polar_observation obs{m->hz, m->v, *m->slope};
     publish_fix(*m, target,
                 geo::compute_fix(setup, obs, target.reflector_height, site_.reduction, sigma));
@@ -223,6 +251,13 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
       co_return;
     }
   }
+  if (!lost_reason || !current(g)) co_return;
+  // The prism is gone: leave tracking mode (the instrument may have ended it itself, by a reboot
+  // say), so that the searches measure their own distances; a failure here changes nothing.
+  co_await instrument_->stop_tracking();
+  if (!current(g)) co_return;
+  reacquiring_ = true;
+  respond(g, station_event_kind::lost, *lost_reason);
 }
 
 void station::publish_fix(const drivers::measurement& m, const target_config& target,

@@ -31,6 +31,18 @@ TEST(TimeMapper, TracksTheSmallestDelay) {
   EXPECT_EQ(m.map(3'200ms, base + 4'050ms), base + 3'310ms);
 }
 
+TEST(TimeMapper, EachReplyKindWithItsOwnLatency) {
+  // Offset 100 ms. Single measurements reach the client 20 ms after their epoch; in tracking the
+  // distance is taken 15 ms before the angles, so its replies come 35 ms after its epoch.
+  time_mapper m(20ms);
+  EXPECT_EQ(m.map(1'000ms, base + 1'120ms), base + 1'100ms);
+  EXPECT_EQ(m.map(2'000ms, base + 2'135ms, 35ms), base + 2'100ms);
+  EXPECT_EQ(m.map(3'000ms, base + 3'135ms, 35ms), base + 3'100ms);
+  // With one latency for both kinds the tracking replies alone would be placed 15 ms late.
+  time_mapper one(20ms);
+  EXPECT_EQ(one.map(2'000ms, base + 2'135ms), base + 2'115ms);
+}
+
 TEST(TimeMapper, WindowForgetsOldSamples) {
   time_mapper m(0ms, 2);
   m.map(0ms, base + 1ms);  // a lucky 1 ms sample

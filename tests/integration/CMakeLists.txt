@@ -1,6 +1,6 @@
 # tests/integration: the service's stations against gyrorts-sim over TCP.
 gyrorts_add_test(service_integration_tests LABEL integration TIMEOUT 600
-  SOURCES paper_scene_test.cpp instruction_table_test.cpp
+  SOURCES paper_scene_test.cpp instruction_table_test.cpp demo_scene_test.cpp
   LIBS gyrorts_service)
 target_compile_definitions(service_integration_tests PRIVATE
   GYRORTS_SIM_PATH="$<TARGET_FILE:gyrorts-sim>")

@@ -1,6 +1,4 @@
-// demo_scene_test.cpp: the demo face end to end (occlusion, support advance, dropped link,
-// reboot). Not yet registered in CMakeLists.txt: its first run did not see the re-acquisition
-// (see the issue 6 note).
+// demo_scene_test.cpp: the demo face end to end (occlusion, support advance, dropped link, reboot).
 #include "http_client.hpp"
 #include "service/hub/fix_json.hpp"
 #include "sim_harness.hpp"
@@ -77,7 +75,7 @@ TEST(DemoScene, TrackingSurvivesOcclusionAdvanceDropAndReboot) {
     ASSERT_TRUE(fixes_resume(h, h.fixes().size(), 20, std::chrono::seconds(120)));
     ASSERT_GT(h.setups().size(), setups_before);
     const auto truth = nlohmann::json::parse(http_get(sim.control_port, "/truth").body);
-    const auto& setup = h.setups().back();
+    const auto setup = h.setups().back();
     EXPECT_NEAR(setup.northing, truth["station"]["northing"].get<double>(), 0.01);
     EXPECT_NEAR(setup.easting, truth["station"]["easting"].get<double>(), 0.01);
     EXPECT_NEAR(setup.height, truth["station"]["height"].get<double>(), 0.01);
