@@ -40,7 +40,16 @@ struct restart_guard {
 
 TEST(E2EFaultOutage, PostgresDownThirtySecondsAt20HzEverySeqOnce) {
   const auto outage = seconds(fault_long() ? 120 : 30);
-  single_site site;
+  // LeakSanitizer: exactly the known libpqxx 6.4 leak of a statement whose server died
+  // (docs/storage.md, "Known limits"), as the store's tests suppress it; nothing else.
+  scratch_dir files;
+  const auto suppressions = files / "lsan.supp";
+  std::ofstream(suppressions) << "leak:PQmakeEmptyPGresult\n";
+  const auto lsan = env("LSAN_OPTIONS");
+  site_options o;
+  o.serve_env = {
+      {"LSAN_OPTIONS", (lsan.empty() ? "" : lsan + ":") + "suppressions=" + suppressions.string()}};
+  single_site site(o);
   const auto port = site.serve->port;
   ASSERT_TRUE(site.flowing(40, seconds(150))) << "never started tracking";
   ASSERT_TRUE(stored_up_to(site.options.url, site.station,
