@@ -99,6 +99,9 @@ class instrument {
 
   virtual boost::asio::awaitable<result<void>> set_prism_constant(double metres) = 0;
   virtual boost::asio::awaitable<result<void>> set_edm_mode(edm_mode mode) = 0;
+
+  // How often the instrument was seen to restart (a reboot: its clock went back), ever.
+  virtual std::uint64_t restarts() const = 0;
 };
 
 }  // namespace gyrorts::drivers

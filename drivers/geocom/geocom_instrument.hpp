@@ -49,6 +49,7 @@ class geocom_instrument final : public drivers::instrument {
 
   boost::asio::awaitable<drivers::result<void>> set_prism_constant(double metres) override;
   boost::asio::awaitable<drivers::result<void>> set_edm_mode(drivers::edm_mode mode) override;
+  std::uint64_t restarts() const override { return times_.restarts(); }
 
  private:
   // Sends a request whose reply is only an rc; ok and warnings succeed.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <optional>
 
@@ -35,7 +36,10 @@ class time_mapper {
   // The same for a reply whose smallest delay after its instrument time is `latency`.
   clock::time_point map(std::chrono::milliseconds instrument_time, clock::time_point received,
                         std::chrono::milliseconds latency) {
-    if (last_instrument_ && instrument_time < *last_instrument_ - reset_after_) reset();
+    if (last_instrument_ && instrument_time < *last_instrument_ - reset_after_) {
+      reset();
+      ++restarts_;
+    }
     last_instrument_ = instrument_time;
     const auto instrument = std::chrono::duration_cast<clock::duration>(instrument_time);
     samples_.push_back(received.time_since_epoch() - instrument - latency);
@@ -54,6 +58,9 @@ class time_mapper {
   }
 
   std::size_t samples() const noexcept { return samples_.size(); }
+  // How often the instrument clock was seen to go back (the instrument restarted); reset() keeps
+  // it.
+  std::uint64_t restarts() const noexcept { return restarts_; }
 
   void reset() noexcept {
     samples_.clear();
@@ -66,6 +73,7 @@ class time_mapper {
   std::chrono::milliseconds reset_after_;
   std::optional<std::chrono::milliseconds> last_instrument_;
   std::deque<clock::duration> samples_;
+  std::uint64_t restarts_ = 0;
 };
 
 }  // namespace gyrorts::geocom

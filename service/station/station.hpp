@@ -123,6 +123,7 @@ class station : public std::enable_shared_from_this<station> {
       double hz, double v, double window,
       std::optional<std::pair<double, double>> range = std::nullopt);
   double expected_height(const target_config& target) const;
+  bool instrument_restarted(std::uint64_t generation);
   void publish_fix(const drivers::measurement& m, const target_config& target,
                    const geo::polar_fix& pf);
 
@@ -157,6 +158,7 @@ class station : public std::enable_shared_from_this<station> {
   std::int64_t next_setup_id_;
   std::chrono::steady_clock::time_point tracking_since_;
   std::size_t jobs_running_ = 0;
+  std::uint64_t instrument_restarts_ = 0;  // instrument_->restarts() when last connected
 
   mutable std::mutex view_mutex_;  // guards the two below, read from any thread
   station_view_data view_;

@@ -20,6 +20,7 @@ asio::awaitable<void> station::connect_job(std::uint64_t g) {
     auto connected = co_await instrument_->connect();
     if (!current(g)) co_return;
     if (connected) {
+      instrument_restarts_ = instrument_->restarts();
       auto who = co_await instrument_->identify();
       if (!current(g)) co_return;
       if (who) {

@@ -64,6 +64,17 @@ asio::awaitable<drivers::result<drivers::measurement>> station::search_and_measu
   co_return co_await instrument_->measure();
 }
 
+// A reboot of the instrument (its clock went back) loses its settings and, as far as the station
+// can know, its set-up: treated like a lost link, so it connects and sets up again.
+bool station::instrument_restarted(std::uint64_t g) {
+  if (instrument_->restarts() == instrument_restarts_) return false;
+  instrument_->close();
+  const std::string why = "the instrument restarted (its clock went back)";
+  publish_fault(why);
+  respond(g, station_event_kind::link_lost, why);
+  return true;
+}
+
 asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   const auto cat = items();
   const std::string id = current_target_id();
@@ -78,6 +89,9 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   auto prism = co_await instrument_->set_prism_constant(target->prism_constant);
   if (!current(g)) co_return;
   if (!prism) {
+    // Counted like a failed search, so that an instrument answering "busy" (rebooting, say) is
+    // asked again with the automatic mode's backoff, not in a tight loop.
+    ++target_failures_;
     fail_job(g, prism.error(), station_event_kind::not_found, "prism constant");
     co_return;
   }
@@ -128,7 +142,7 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   for (std::size_t i = 0; i < attempts.size(); ++i) {
     const auto& at = attempts[i];
     auto m = co_await search_and_measure(at.hz, at.v, at.window, at.range);
-    if (!current(g)) co_return;
+    if (!current(g) || instrument_restarted(g)) co_return;
     if (!m) {
       if (is_link_error(m.error())) {
         fail_job(g, m.error(), station_event_kind::not_found, "searching " + id);
@@ -203,7 +217,7 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
     co_await timer.async_wait(asio::redirect_error(asio::use_awaitable, ec));
     if (!current(g)) co_return;
     auto m = co_await instrument_->measure();
-    if (!current(g)) co_return;
+    if (!current(g) || instrument_restarted(g)) co_return;
     if (!m) {
       if (is_link_error(m.error())) {
         fail_job(g, m.error(), station_event_kind::lost, "tracking " + id);

@@ -57,6 +57,9 @@ TEST(TimeMapper, InstrumentClockGoingBackResets) {
   // Rebooted: its clock restarts near zero; the old offset would be 500 s off.
   EXPECT_EQ(m.map(1'000ms, base + 600'000ms), base + 600'000ms);
   EXPECT_EQ(m.samples(), 1u);
+  EXPECT_EQ(m.restarts(), 1u);
+  m.reset();  // a reconnect starts the window afresh but remembers the restart
+  EXPECT_EQ(m.restarts(), 1u);
 }
 
 }  // namespace

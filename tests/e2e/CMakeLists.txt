@@ -24,8 +24,8 @@ function(e2e_add_test name)
 endfunction()
 
 e2e_add_test(e2e_tests TIMEOUT 360
-  SOURCES backend_test.cpp stream_test.cpp fault_test.cpp kill_test.cpp)
+  SOURCES backend_test.cpp stream_test.cpp fault_test.cpp kill_test.cpp reboot_test.cpp)
 # Written but not registered, because their runs fail (see each file's head and the e2e report):
 # clock_test.cpp (the wall clock stepped under libfaketime: `gyrorts serve` stops tracking after a
-# +1 h step) and reboot_test.cpp (the station never sets up again after an instrument reboot).
+# +1 h step).
 e2e_add_test(e2e_outage_tests TIMEOUT 420 SERIAL SOURCES outage_test.cpp)
