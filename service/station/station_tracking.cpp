@@ -4,6 +4,7 @@
 #include "drivers/geocom/errc.hpp"
 #include "geo/angles.hpp"
 #include "geo/orientation.hpp"
+#include "geo/statistics.hpp"
 
 #include <boost/asio/redirect_error.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -27,14 +28,12 @@ double seconds_since_epoch(clock::time_point t) {
 // prediction's uncertainty grows while the prism is hidden), at most the configured search window.
 double prediction_window(const geo::kalman_state& predicted, const geo::grid_point& station,
                          double reacquire_window, double search_window) {
-  const auto& c = predicted.covariance;
-  const double horizontal_variance =
-      0.5 * (c(0, 0) + c(1, 1)) +
-      std::sqrt(0.25 * (c(0, 0) - c(1, 1)) * (c(0, 0) - c(1, 1)) + c(0, 1) * c(0, 1));
+  const double major =
+      geo::error_ellipse_of(predicted.covariance.topLeftCorner<2, 2>()).major;  // 1 sigma, m
   const double distance = std::hypot(predicted.position.northing - station.northing,
                                      predicted.position.easting - station.easting);
   if (distance <= 0.0) return std::max(reacquire_window, search_window);
-  const double widened = 2.0 * std::atan2(3.0 * std::sqrt(horizontal_variance), distance);
+  const double widened = 2.0 * std::atan2(3.0 * major, distance);
   return std::clamp(widened, reacquire_window, std::max(reacquire_window, search_window));
 }
 
