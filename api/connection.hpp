@@ -18,8 +18,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gyrorts::api {
+
+// Live stream frames written in one go at most (they share one watchdog and one TCP push).
+inline constexpr std::size_t stream_batch_max = 256;
 
 using http_request = boost::beast::http::request<boost::beast::http::string_body>;
 using http_response = boost::beast::http::response<boost::beast::http::string_body>;
@@ -56,7 +60,11 @@ class connection : public std::enable_shared_from_this<connection> {
                                             principal who);
   boost::asio::awaitable<bool> replay(std::int64_t since, const std::vector<std::string>& ids,
                                       std::map<std::string, std::int64_t>& replayed);
-  boost::asio::awaitable<bool> write_frame(const std::string& text);
+  boost::asio::awaitable<bool> write_frame(const std::string& text);  // under its own watchdog
+  boost::asio::awaitable<bool> send_message(const std::string& text);
+  // Live frames (those `replay` already sent skipped) under one watchdog and one TCP push.
+  boost::asio::awaitable<bool> write_live(const std::vector<service::shared_frame>& batch,
+                                          const std::map<std::string, std::int64_t>& replayed);
   boost::asio::awaitable<void> close_stream(const boost::beast::websocket::close_reason& reason);
   boost::asio::steady_timer watchdog(const boost::asio::any_io_executor& ex);
   boost::asio::awaitable<void> read_loop();

@@ -15,8 +15,13 @@
 #include <boost/beast/websocket/error.hpp>
 #include <boost/beast/websocket/stream.hpp>
 
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
 #include <algorithm>
 #include <limits>
+#include <vector>
 
 namespace gyrorts::api {
 
@@ -45,6 +50,29 @@ bool has_target(const nlohmann::json& targets, std::string_view id) {
     return t.is_object() && it != t.end() && it->is_string() && it->get<std::string>() == id;
   });
 }
+
+// TCP_CORK for the lifetime of a batch: the frames are pushed to the client together when it is
+// lifted (Linux; elsewhere, and when setting it fails, every frame goes out on its own).
+class tcp_cork {
+ public:
+  tcp_cork(asio::ip::tcp::socket& socket, bool enable) : socket_(enable ? &socket : nullptr) {
+    set(1);
+  }
+  ~tcp_cork() { set(0); }
+  tcp_cork(const tcp_cork&) = delete;
+  tcp_cork& operator=(const tcp_cork&) = delete;
+
+ private:
+  void set(int on) {
+#ifdef TCP_CORK
+    if (socket_ && socket_->is_open())
+      (void)::setsockopt(socket_->native_handle(), IPPROTO_TCP, TCP_CORK, &on, sizeof on);
+#else
+    (void)on;
+#endif
+  }
+  asio::ip::tcp::socket* socket_;
+};
 
 }  // namespace
 
@@ -117,16 +145,18 @@ asio::awaitable<void> connection::serve_stream(http_request req, const request_t
     ok = co_await replay(**since, ids, replayed);
   }
 
+  // Live frames, in batches: whatever queued up while the last batch was being written goes out
+  // under one watchdog and one corked TCP push, so a burst of fixes costs one wake-up of the client
+  // instead of one per frame.
+  std::vector<service::shared_frame> batch;
+  batch.reserve(stream_batch_max);
   while (ok && !peer_closed_) {
-    const service::shared_frame frame = co_await sub_->next();
-    if (!frame) break;
-    if (frame->type == service::stream_frame::kind::fix) {
-      const auto it = replayed.find(frame->station);
-      if (it != replayed.end() && frame->seq <= it->second) continue;
-    }
-    ok = co_await write_frame(frame->text);
-    if (ok && frame->type == service::stream_frame::kind::fix)
-      state_->counters.record_stream_latency(service::clock::now() - frame->received_at);
+    batch.clear();
+    service::shared_frame first = co_await sub_->next();
+    if (!first) break;
+    batch.push_back(std::move(first));
+    sub_->drain(batch, stream_batch_max - 1);
+    ok = co_await write_live(batch, replayed);
   }
   sub_->cancel();
 
@@ -198,11 +228,35 @@ asio::steady_timer connection::watchdog(const asio::any_io_executor& ex) {
 
 asio::awaitable<bool> connection::write_frame(const std::string& text) {
   auto timer = watchdog(co_await asio::this_coro::executor);
-  auto [ec, n] = co_await ws_->async_write(asio::buffer(text), as_tuple(use_awaitable));
+  const bool ok = co_await send_message(text);
   timer.cancel();
+  co_return ok;
+}
+
+asio::awaitable<bool> connection::send_message(const std::string& text) {
+  auto [ec, n] = co_await ws_->async_write(asio::buffer(text), as_tuple(use_awaitable));
   if (ec) co_return false;
   state_->counters.websocket_frames_sent.fetch_add(1, std::memory_order_relaxed);
   co_return true;
+}
+
+asio::awaitable<bool> connection::write_live(const std::vector<service::shared_frame>& batch,
+                                             const std::map<std::string, std::int64_t>& replayed) {
+  auto timer = watchdog(co_await asio::this_coro::executor);
+  const tcp_cork cork(beast::get_lowest_layer(*ws_).socket(), batch.size() > 1);
+  bool ok = true;
+  for (const auto& frame : batch) {
+    const bool is_fix = frame->type == service::stream_frame::kind::fix;
+    if (is_fix) {
+      const auto it = replayed.find(frame->station);
+      if (it != replayed.end() && frame->seq <= it->second) continue;
+    }
+    ok = co_await send_message(frame->text);
+    if (!ok) break;
+    if (is_fix) state_->counters.record_stream_latency(service::clock::now() - frame->received_at);
+  }
+  timer.cancel();
+  co_return ok;
 }
 
 asio::awaitable<void> connection::close_stream(const websocket::close_reason& reason) {

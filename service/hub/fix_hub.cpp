@@ -30,6 +30,22 @@ boost::asio::awaitable<shared_frame> subscription::next() {
   co_return frame;
 }
 
+std::size_t subscription::drain(std::vector<shared_frame>& out, std::size_t max) {
+  std::size_t taken = 0;
+  bool more = true;
+  while (more && taken < max && !ended_.load()) {
+    more = channel_.try_receive([&](boost::system::error_code ec, shared_frame frame) {
+      if (ec || !frame) {
+        more = false;  // closed: next() reports the end
+        return;
+      }
+      out.push_back(std::move(frame));
+      ++taken;
+    }) && more;
+  }
+  return taken;
+}
+
 void subscription::cancel() {
   ended_.store(true);
   channel_.close();

@@ -84,6 +84,10 @@ class subscription {
 
   // The next frame, or nullptr once the subscription ended (dropped, hub closed, or cancel()).
   boost::asio::awaitable<shared_frame> next();
+  // Moves the frames already queued (at most `max`) to the end of `out` without waiting; returns
+  // how many. A subscriber that fell behind takes its backlog in one go instead of one wake-up per
+  // frame.
+  std::size_t drain(std::vector<shared_frame>& out, std::size_t max);
   // True when the hub dropped this subscriber because its queue was full.
   bool dropped() const { return dropped_.load(); }
   // Ends the subscription (next() returns nullptr); the hub forgets it on its next publish.

@@ -5,6 +5,7 @@ target_sources(gyrorts_service PRIVATE
   station.cpp
   station_setup_jobs.cpp
   station_tracking.cpp
+  poll_grid.cpp
   node_manager.cpp
   instrument_factory.cpp
 )

@@ -5,6 +5,7 @@
 #include "geo/angles.hpp"
 #include "geo/orientation.hpp"
 #include "geo/statistics.hpp"
+#include "service/station/poll_grid.hpp"
 
 #include <boost/asio/redirect_error.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -198,9 +199,7 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
       co_return;
     }
   }
-  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(1.0 / config_.rate_hz));
-  auto next = std::chrono::steady_clock::now();
+  const poll_grid grid(config_.id, config_.rate_hz);
   asio::steady_timer timer(strand_);
   int misses = 0;
   std::optional<std::pair<double, double>> tilt_reference;
@@ -208,10 +207,7 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
   const double tilt_limit = geo::arcsec_to_rad(config_.tilt_jump_arcsec);
   std::optional<std::string> lost_reason;
   while (current(g) && !lost_reason) {
-    next += period;
-    const auto now = std::chrono::steady_clock::now();
-    if (next < now) next = now;
-    timer.expires_at(next);
+    timer.expires_at(grid.next_after(std::chrono::steady_clock::now()));
     boost::system::error_code ec;
     co_await timer.async_wait(asio::redirect_error(asio::use_awaitable, ec));
     if (!current(g)) co_return;

@@ -161,6 +161,24 @@ TEST(fix_hub, a_full_subscriber_is_dropped_and_counted_others_keep_receiving) {
   EXPECT_TRUE(drain(io, slow, 1).empty());  // next() ends at once
 }
 
+TEST(fix_hub, drain_takes_the_queued_backlog_in_order_without_waiting) {
+  boost::asio::io_context io;
+  fix_hub hub({64, 16});
+  auto sub = hub.subscribe(io.get_executor(), {});
+  std::vector<shared_frame> out;
+  EXPECT_EQ(sub->drain(out, 10), 0u);  // nothing queued: returns at once
+  for (int seq = 1; seq <= 6; ++seq) hub.publish(memory_backend::make_fix("s1", "t1", seq));
+  EXPECT_EQ(sub->drain(out, 4), 4u);  // at most `max`
+  EXPECT_EQ(sub->drain(out, 10), 2u);
+  EXPECT_EQ(sub->drain(out, 10), 0u);
+  ASSERT_EQ(out.size(), 6u);
+  for (std::size_t i = 0; i < out.size(); ++i) EXPECT_EQ(out[i]->seq, static_cast<int>(i) + 1);
+  hub.publish(memory_backend::make_fix("s1", "t1", 7));
+  sub->cancel();
+  EXPECT_EQ(sub->drain(out, 10), 0u);  // an ended subscription hands out nothing more
+  EXPECT_TRUE(drain(io, sub, 1).empty());
+}
+
 TEST(fix_hub, close_ends_every_subscription_and_later_ones) {
   boost::asio::io_context io;
   fix_hub hub;
