@@ -25,7 +25,13 @@ endfunction()
 
 e2e_add_test(e2e_tests TIMEOUT 360
   SOURCES backend_test.cpp stream_test.cpp fault_test.cpp kill_test.cpp reboot_test.cpp)
-# Written but not registered, because their runs fail (see each file's head and the e2e report):
-# clock_test.cpp (the wall clock stepped under libfaketime: `gyrorts serve` stops tracking after a
-# +1 h step).
+# The wall-clock jump test preloads libfaketime into `gyrorts serve`, and before it this shim (no
+# sanitizers: it is loaded ahead of their runtime), which keeps libfaketime away from the
+# service's monotonic timerfd (see the file's head).
+add_library(e2e_timerfd_passthrough MODULE timerfd_passthrough.cpp)
+set_target_properties(e2e_timerfd_passthrough PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS "")
+e2e_add_test(e2e_clock_tests TIMEOUT 420 SOURCES clock_test.cpp)
+target_compile_definitions(e2e_clock_tests PRIVATE
+  GYRORTS_E2E_TIMERFD_SHIM="$<TARGET_FILE:e2e_timerfd_passthrough>")
+add_dependencies(e2e_clock_tests e2e_timerfd_passthrough)
 e2e_add_test(e2e_outage_tests TIMEOUT 420 SERIAL SOURCES outage_test.cpp)

@@ -2,8 +2,10 @@
 // (libfaketime preloaded, its offset file rewritten; the monotonic clock left alone). Tracking
 // goes on at its steady-clock rate, seqs keep increasing, nothing is stored twice; measured_at
 // follows the wall clock (docs/storage.md). Needs the service as a direct child, so it is named
-// *Kill* like the SIGKILL tests and left out of the container run. Not yet registered in
-// CMakeLists.txt: its first run failed (the service stops tracking after the +1 h step).
+// *Kill* like the SIGKILL tests and left out of the container run. libfaketime 0.9.10 also shifts
+// the service's monotonic timerfd, which stops every Asio timer after a forward step (its bug,
+// not the service's: see timerfd_passthrough.cpp); the shim preloaded before it keeps timerfds on
+// the kernel's monotonic clock.
 #include "tests/e2e/e2e_harness.hpp"
 
 namespace gyrorts::e2e {
@@ -33,7 +35,8 @@ TEST(E2EFaultKill, WallClockJumpsTrackingContinuesSeqsIncrease) {
   const auto offset_file = files / "faketime.rc";
   set_offset(offset_file, "+0");
   const auto asan = env("ASAN_OPTIONS");
-  o.serve_env = {{"LD_PRELOAD", libfaketime},
+  o.static_target = true;  // the shearer stays in sight: no occlusion loss during the jumps
+  o.serve_env = {{"LD_PRELOAD", std::string(GYRORTS_E2E_TIMERFD_SHIM) + ":" + libfaketime},
                  {"FAKETIME_TIMESTAMP_FILE", offset_file.string()},
                  {"FAKETIME_NO_CACHE", "1"},
                  {"FAKETIME_DONT_FAKE_MONOTONIC", "1"},
