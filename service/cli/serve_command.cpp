@@ -13,6 +13,7 @@
 
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/detached.hpp>
+#include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/thread_pool.hpp>
@@ -196,7 +197,15 @@ int serve_command(std::span<char* const> args) {
     queries = std::make_unique<service::store::query_client>(config.database.url);
 
   service::fix_hub hub(service::hub_options{config.api.replay_memory, config.api.stream_queue});
-  asio::io_context io(options.threads);
+  // With two threads or more the stations (instrument links, their jobs) get an I/O context and a
+  // thread of their own, and the api (HTTP, the WebSocket fan-out) the others: a burst of stream
+  // writes to many clients then never queues ahead of an instrument's reply, and neither context's
+  // scheduler is contended by the other's work. With one thread both share it.
+  const bool own_station_thread = options.threads >= 2;
+  asio::io_context io(own_station_thread ? options.threads - 1 : 1);
+  asio::io_context station_io(1);
+  asio::io_context& stations_ctx = own_station_thread ? station_io : io;
+  auto station_work = asio::make_work_guard(station_io);
   asio::thread_pool blocking(2);
 
   service::result_sinks sinks;
@@ -224,7 +233,7 @@ int serve_command(std::span<char* const> args) {
     return writer.max_setup_id(std::string(station));
   };
   service::node_manager nodes(
-      io.get_executor(), config,
+      stations_ctx.get_executor(), config,
       [](asio::any_io_executor strand, const service::station_config& s) {
         return service::make_geocom_instrument(std::move(strand), s);
       },
@@ -279,13 +288,17 @@ int serve_command(std::span<char* const> args) {
           co_await server.shutdown();
           co_await nodes.shutdown();
           hub.close();
+          station_work.reset();
+          station_io.stop();
           io.stop();
         },
         asio::detached);
   });
 
   std::vector<std::thread> threads;
-  for (int i = 1; i < options.threads; ++i) threads.emplace_back([&] { io.run(); });
+  if (own_station_thread) threads.emplace_back([&] { station_io.run(); });
+  for (int i = own_station_thread ? 2 : 1; i < options.threads; ++i)
+    threads.emplace_back([&] { io.run(); });
   io.run();
   for (auto& t : threads) t.join();
   blocking.join();

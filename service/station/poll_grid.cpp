@@ -34,4 +34,11 @@ poll_grid::clock::time_point poll_grid::next_after(clock::time_point now) const 
   return clock::time_point((k + 1) * period_ + phase_);
 }
 
+poll_grid::poll poll_grid::next(std::optional<clock::time_point> previous,
+                                clock::time_point now) const {
+  clock::time_point slot = previous ? *previous + period_ : next_after(now - clock::duration(1));
+  if (now - slot > period_ / 2) slot = next_after(now);  // too late: the next slot of the grid
+  return {slot, std::max(slot, now)};
+}
+
 }  // namespace gyrorts::service

@@ -200,6 +200,7 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
     }
   }
   const poll_grid grid(config_.id, config_.rate_hz);
+  std::optional<poll_grid::clock::time_point> slot;
   asio::steady_timer timer(strand_);
   int misses = 0;
   std::optional<std::pair<double, double>> tilt_reference;
@@ -207,7 +208,9 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
   const double tilt_limit = geo::arcsec_to_rad(config_.tilt_jump_arcsec);
   std::optional<std::string> lost_reason;
   while (current(g) && !lost_reason) {
-    timer.expires_at(grid.next_after(std::chrono::steady_clock::now()));
+    const auto poll = grid.next(slot, std::chrono::steady_clock::now());
+    slot = poll.slot;
+    timer.expires_at(poll.at);
     boost::system::error_code ec;
     co_await timer.async_wait(asio::redirect_error(asio::use_awaitable, ec));
     if (!current(g)) co_return;

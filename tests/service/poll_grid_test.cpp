@@ -31,13 +31,50 @@ TEST(PollGrid, NextSlotIsOnTheStationsGridWithinOnePeriod) {
   }
 }
 
-TEST(PollGrid, ALatePollSkipsToItsOwnNextSlot) {
+TEST(PollGrid, NextAfterIsStrictlyAfter) {
   const poll_grid grid("face-1", 20.0);
   const tp slot = tp(1000 * grid.period() + grid.phase());
-  EXPECT_EQ(grid.next_after(slot), slot + grid.period());  // strictly after
+  EXPECT_EQ(grid.next_after(slot), slot + grid.period());
   EXPECT_EQ(grid.next_after(slot - 1ns), slot);
-  // 1.2 periods late (a stall): not at once, at the slot two periods on.
-  EXPECT_EQ(grid.next_after(slot + grid.period() + grid.period() / 5), slot + 2 * grid.period());
+}
+
+TEST(PollGrid, TheFirstPollWaitsForTheStationsSlot) {
+  const poll_grid grid("face-1", 20.0);
+  const tp slot = tp(1000 * grid.period() + grid.phase());
+  const auto first = grid.next(std::nullopt, slot - 7ms);
+  EXPECT_EQ(first.slot, slot);
+  EXPECT_EQ(first.at, slot);
+  EXPECT_EQ(grid.next(std::nullopt, slot).at, slot);  // exactly on it: at once
+}
+
+TEST(PollGrid, OnTimeAndSlightlyLatePollsKeepTheGrid) {
+  const poll_grid grid("face-1", 20.0);
+  const auto p = grid.period();
+  const tp slot = tp(1000 * p + grid.phase());
+  // The reply came before the next slot: wait for it.
+  auto next = grid.next(slot, slot + p - 1ms);
+  EXPECT_EQ(next.slot, slot + p);
+  EXPECT_EQ(next.at, slot + p);
+  // A quarter period late (the instrument held its reply for its own epoch): at once, and the
+  // poll still stands for that slot, so the one after is back on the grid.
+  next = grid.next(slot, slot + p + p / 4);
+  EXPECT_EQ(next.slot, slot + p);
+  EXPECT_EQ(next.at, slot + p + p / 4);
+  EXPECT_EQ(grid.next(next.slot, next.at + 1ms).at, slot + 2 * p);
+}
+
+TEST(PollGrid, AStallSkipsToTheNextSlotOfItsOwnGrid) {
+  const poll_grid grid("face-1", 20.0);
+  const auto p = grid.period();
+  const tp slot = tp(1000 * p + grid.phase());
+  // 0.6 of a period late: not at once, at the next slot.
+  auto next = grid.next(slot, slot + p + p * 3 / 5);
+  EXPECT_EQ(next.slot, slot + 2 * p);
+  EXPECT_EQ(next.at, slot + 2 * p);
+  // A 3.2-period stall: the slot after it.
+  next = grid.next(slot, slot + p * 16 / 5);
+  EXPECT_EQ(next.slot, slot + 4 * p);
+  EXPECT_EQ(next.at, slot + 4 * p);
 }
 
 TEST(PollGrid, ThePhaseDependsOnlyOnTheId) {
