@@ -47,6 +47,10 @@ TEST(E2EFaultOutage, PostgresDownThirtySecondsAt20HzEverySeqOnce) {
   std::ofstream(suppressions) << "leak:PQmakeEmptyPGresult\n";
   const auto lsan = env("LSAN_OPTIONS");
   site_options o;
+  // The shearer stands still in sight: over the long (120 s) outage a moving one passes behind
+  // support-16's leg and the search that follows (DemoScene's subject) would take the stream rate
+  // below what this test asserts about the outage.
+  o.static_target = true;
   o.serve_env = {
       {"LSAN_OPTIONS", (lsan.empty() ? "" : lsan + ":") + "suppressions=" + suppressions.string()}};
   single_site site(o);
