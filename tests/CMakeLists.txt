@@ -11,7 +11,7 @@ function(gyrorts_add_test name)
                                         gyrorts_warnings)
   target_compile_definitions(${name} PRIVATE
     GYRORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GYRORTS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    GYRORTS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     GYRORTS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
@@ -19,7 +19,7 @@ function(gyrorts_add_test name)
 endfunction()
 
 # One folder per area; each owns its CMakeLists.txt.
-foreach(sub geo drivers sim service store api integration e2e badinput analysis browser container)
+foreach(sub repo geo drivers sim service store api integration e2e badinput analysis browser container)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -1,5 +1,5 @@
 // report_tables.hpp: the paper's Tables 2-4 and the pass table as plain text or Markdown, and the
-// paper's printed values (shared/data/paper-tables.csv) to show beside them.
+// paper's printed values (tests/data/paper-tables.csv) to show beside them.
 #pragma once
 
 #include "service/analysis/passes.hpp"

@@ -239,7 +239,7 @@ TEST_F(Report, TablesAndMarkdown) {
   EXPECT_NE(r.out.find(gyro), std::string::npos) << r.out;
   auto md = args;
   md.insert(md.end(), {"--format", "markdown", "--paper",
-                       std::string(GYRORTS_SHARED_DIR) + "/data/paper-tables.csv"});
+                       std::string(GYRORTS_TEST_DATA_DIR) + "/paper-tables.csv"});
   const auto m = gyrorts(md);
   ASSERT_EQ(m.exit, 0) << m.err;
   EXPECT_NE(m.out.find("| an-t1 |"), std::string::npos) << m.out;

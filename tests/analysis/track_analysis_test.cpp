@@ -58,7 +58,7 @@ TEST(TrackAnalysis, AnEmptyTrackIsRefused) {
 // axes'; relative = 3D / distance. Each to the rounding of the printed digits.
 TEST(PaperTables, Table4FollowsFromTable3AndTable2) {
   const auto rows =
-      service::read_paper_tables(std::string(GYRORTS_SHARED_DIR) + "/data/paper-tables.csv");
+      service::read_paper_tables(std::string(GYRORTS_TEST_DATA_DIR) + "/paper-tables.csv");
   ASSERT_EQ(rows.size(), 4u);
   std::vector<std::string> ellipse_off_rmse;
   for (const auto& r : rows) {
@@ -86,7 +86,7 @@ TEST(ReportTables, ShowOurRowsWithThePapersBeneath) {
   auto a = service::analyse_track("508-1", t.positions, t.truth, t.control);
   const std::vector<service::track_analysis> rows{a};
   const auto paper =
-      service::read_paper_tables(std::string(GYRORTS_SHARED_DIR) + "/data/paper-tables.csv");
+      service::read_paper_tables(std::string(GYRORTS_TEST_DATA_DIR) + "/paper-tables.csv");
   const std::string md = service::format_tables(rows, service::report_format::markdown, paper);
   char gyro[32];
   std::snprintf(gyro, sizeof gyro, "%.4f",

@@ -27,7 +27,7 @@ struct reference_point {
 
 std::vector<reference_point> reference_points() {
   std::vector<reference_point> out;
-  for (const auto& row : test::read_shared_csv("tm-reference.csv")) {
+  for (const auto& row : test::read_reference_csv("tm-reference.csv")) {
     out.push_back({test::number(row, "lat_deg"), test::number(row, "lon_deg"),
                    test::number(row, "central_meridian_deg"), test::number(row, "northing_m"),
                    test::number(row, "easting_m"), test::number(row, "convergence_arcsec"),

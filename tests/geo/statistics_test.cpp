@@ -21,7 +21,7 @@ double round_like(double value, const std::string& printed) {
 }
 
 TEST(Statistics, Table2RelativeRmseToThePrintedDigits) {
-  const auto rows = test::read_shared_csv("paper-tables.csv");
+  const auto rows = test::read_reference_csv("paper-tables.csv");
   ASSERT_EQ(rows.size(), 4u);
   for (const auto& row : rows) {
     const double rmse_m = test::number(row, "rmse_3d_cm") / 100.0;
@@ -41,7 +41,7 @@ TEST(Statistics, Table2RelativeRmseToThePrintedDigits) {
 }
 
 TEST(Statistics, Table4GyroErrorsFromTable3ToThePrintedDigits) {
-  for (const auto& row : test::read_shared_csv("paper-tables.csv")) {
+  for (const auto& row : test::read_reference_csv("paper-tables.csv")) {
     const double g = gyro_error_estimate(test::number(row, "ellipse_major_m"),
                                          test::number(row, "distance_from_bs1_m"));
     const std::string& printed = row.at("gyro_error_arcsec");

@@ -1,4 +1,5 @@
-// test_data.hpp: reads the shared reference CSV files (comment lines start with '#') for the tests.
+// test_data.hpp: reads the reference CSV files of tests/data (comment lines start with '#') for the
+// tests.
 #pragma once
 
 #include <fstream>
@@ -21,9 +22,9 @@ inline std::vector<std::string> split_csv_line(const std::string& line) {
   return out;
 }
 
-// Rows of a CSV under GYRORTS_SHARED_DIR/data: the first non-comment line names the columns.
-inline std::vector<csv_row> read_shared_csv(const std::string& file) {
-  const std::string path = std::string(GYRORTS_SHARED_DIR) + "/data/" + file;
+// Rows of a CSV under GYRORTS_TEST_DATA_DIR: the first non-comment line names the columns.
+inline std::vector<csv_row> read_reference_csv(const std::string& file) {
+  const std::string path = std::string(GYRORTS_TEST_DATA_DIR) + "/" + file;
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open " + path);
   std::vector<std::string> header;

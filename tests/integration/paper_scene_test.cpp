@@ -78,9 +78,9 @@ run_result run_paper_scene(const std::string& method) {
   return out;
 }
 
-// The paper's printed relative RMSE per target (Table 2, shared/data/paper-tables.csv), 1e-4.
+// The paper's printed relative RMSE per target (Table 2, tests/data/paper-tables.csv), 1e-4.
 std::map<std::string, double> paper_relative_rmse() {
-  std::ifstream in(std::string(GYRORTS_SHARED_DIR) + "/data/paper-tables.csv");
+  std::ifstream in(std::string(GYRORTS_TEST_DATA_DIR) + "/paper-tables.csv");
   std::string line, header;
   std::map<std::string, double> out;
   std::vector<std::string> columns;

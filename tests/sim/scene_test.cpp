@@ -63,7 +63,7 @@ TEST(Scene, DemoFaceIsTwoHundredMetresInTheRightZone) {
 
 // The paper's distances from BS1 (paper-tables.csv, column 2) are the targets' grid distances.
 TEST(Scene, PaperTargetsAreAtThePapersDistancesFromBs1) {
-  std::ifstream csv(std::string(GYRORTS_SHARED_DIR) + "/data/paper-tables.csv");
+  std::ifstream csv(std::string(GYRORTS_TEST_DATA_DIR) + "/paper-tables.csv");
   ASSERT_TRUE(csv) << "paper-tables.csv";
   std::map<std::string, double> distance;
   for (std::string line; std::getline(csv, line);) {
