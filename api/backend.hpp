@@ -54,7 +54,7 @@ struct track_query {
   std::size_t limit = 1000;
 };
 
-// GET /analysis: statistics of the fixes of a target against a ground truth (Eq. 21-24).
+// GET /analysis: statistics of a target's fixes against a ground truth (docs/method.md, Eq. 21-24).
 struct analysis_query {
   std::string target;
   std::optional<geo::grid_point> truth;  // all three given, or none (backend: configured truth)

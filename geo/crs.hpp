@@ -18,7 +18,7 @@ struct geodetic {
 
 // Point scale factor (dimensionless) and meridian convergence (rad) at a point. The convergence is
 // the bearing of grid north clockwise from true north: positive east of the central meridian in the
-// northern hemisphere (METHOD.md).
+// northern hemisphere (docs/method.md, "Grid and convergence").
 struct projection_factors {
   double scale_factor = 1.0;
   double convergence = 0.0;
@@ -34,9 +34,9 @@ class crs {
   // Throws std::invalid_argument naming the definition if PROJ does not know it or it is not a
   // projected CRS.
   static crs from_definition(std::string_view definition);
-  // The CGCS2000 3-degree Gauss-Kruger zone of Eq. 1b at (lat, lon): central meridian
-  // floor((lon + 1.5) / 3) * 3, k0 = 1, false easting 500 000 m (EPSG:4534..4554 where one exists).
-  // Throws std::invalid_argument for a latitude outside [-90, 90] or a non-finite input.
+  // The CGCS2000 3-degree Gauss-Kruger zone of docs/method.md, Eq. 1b at (lat, lon): central
+  // meridian floor((lon + 1.5) / 3) * 3, k0 = 1, false easting 500 000 m (EPSG:4534..4554 where one
+  // exists). Throws std::invalid_argument for a latitude outside [-90, 90] or a non-finite input.
   static crs cgcs2000_zone(double lat_deg, double lon_deg);
   // Eq. 1b alone.
   static double zone_central_meridian_deg(double lon_deg);
@@ -60,7 +60,7 @@ class crs {
   std::shared_ptr<const impl> impl_;
 };
 
-// Eq. 1a: gamma = (L - L0) * sin B, the first-order convergence, rad.
+// docs/method.md, Eq. 1a: gamma = (L - L0) * sin B, the first-order convergence, rad.
 double convergence_approx(double lat_deg, double lon_deg, double central_meridian_deg);
 
 }  // namespace gyrorts::geo

@@ -1,4 +1,4 @@
-// error_model.cpp: the paper's error formulas (Eq. 4, 6, 7, 9-11) as written.
+// error_model.cpp: the paper's error formulas as written (docs/method.md, Eq. 4, 6, 7, 9-11).
 #include "geo/error_model.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// error_model.hpp: the instrument sigma model and the paper's error formulas (Eq. 4, 6, 7, 9-11).
+// error_model.hpp: sigma model and the paper's error formulas (docs/method.md, Eq. 4, 6, 7, 9-11).
 #pragma once
 
 #include "geo/angles.hpp"

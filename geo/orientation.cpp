@@ -1,4 +1,4 @@
-// orientation.cpp: Eq. 2, the set-up orientation omega and the calibration of the gyro constant.
+// orientation.cpp: docs/method.md, Eq. 2, the set-up's omega, calibration of the gyro constant.
 #include "geo/orientation.hpp"
 
 #include "geo/angles.hpp"

@@ -9,7 +9,7 @@
 
 namespace gyrorts::geo {
 
-// Eq. 2: alpha_grid = alpha_gyro + gyro_constant - convergence, normalised to [0, 2*pi).
+// docs/method.md, Eq. 2: alpha_grid = alpha_gyro + gyro_constant - convergence, in [0, 2*pi).
 double grid_azimuth(double gyro_azimuth, double gyro_constant, double convergence);
 
 // The orientation unknown omega = alpha_grid - hz (grid azimuth of the circle's zero), in [0,

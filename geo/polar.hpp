@@ -1,4 +1,4 @@
-// polar.hpp: the backsight set-up (Eq. 3, 5) and the polar fix (Eq. 8) with full covariance.
+// polar.hpp: backsight set-up and polar fix, full covariance (docs/method.md, Eq. 3, 5, 8).
 #pragma once
 
 #include "geo/error_model.hpp"

@@ -1,4 +1,4 @@
-// statistics.cpp: error, RMSE, covariance about the truth, error ellipse, gyro error estimate.
+// statistics.cpp: error, RMSE, covariance about the truth, ellipse, gyro error (docs/method.md).
 #include "geo/statistics.hpp"
 
 #include <cmath>

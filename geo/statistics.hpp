@@ -1,4 +1,4 @@
-// statistics.hpp: accuracy statistics of the paper (Eq. 21-24, Tables 2-4).
+// statistics.hpp: accuracy statistics of the paper (docs/method.md, Eq. 21-24, Tables 2-4).
 #pragma once
 
 #include "geo/types.hpp"

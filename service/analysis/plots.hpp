@@ -21,8 +21,9 @@ struct error_series {
 // Three stacked panels (east, north, height) in cm over time, one colour per series.
 std::string error_time_series_svg(std::span<const error_series> series, std::string_view title);
 
-// One equal-aspect panel per series: east/north errors in cm, the error ellipse of Eq. 23/24 (about
-// the truth, at the origin) and an arrow from the truth to the centroid of the fixes.
+// One equal-aspect panel per series: east/north errors in cm, the error ellipse of docs/method.md,
+// Eq. 23/24 (about the truth, at the origin) and an arrow from the truth to the centroid of the
+// fixes.
 std::string error_scatter_svg(std::span<const error_series> series, std::string_view title);
 
 struct plan_track {

@@ -1,4 +1,4 @@
-// track_analysis.hpp: the paper's Tables 2-4 for one target's fixes against a ground truth.
+// track_analysis.hpp: the paper's Tables 2-4 for a target's fixes against a truth (docs/method.md).
 #pragma once
 
 #include "geo/types.hpp"
