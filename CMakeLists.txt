@@ -15,6 +15,7 @@ option(GYRORTS_BUILD_BENCHMARKS "Build the benchmarks" ON)
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
 include(cmake/dependencies.cmake)
+include(cmake/version.cmake)
 
 add_subdirectory(geo)
 add_subdirectory(drivers)

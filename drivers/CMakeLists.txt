@@ -5,8 +5,9 @@ target_link_libraries(gyrorts_drivers PUBLIC gyrorts_geo Boost::boost Threads::T
                                       PRIVATE gyrorts_warnings)
 target_compile_definitions(gyrorts_drivers PUBLIC BOOST_ASIO_NO_DEPRECATED)
 
-# Each subfolder appends its sources to gyrorts_drivers (geocom) or adds its own executable (sim).
-foreach(sub geocom sim)
+# Each subfolder appends its sources to gyrorts_drivers (geocom), adds its own libraries (cli:
+# the shared command-line parser and the build's version) or its own executable (sim).
+foreach(sub cli geocom sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
