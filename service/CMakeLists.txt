@@ -2,12 +2,10 @@
 add_library(gyrorts_service STATIC
   cli/geo_command.cpp
   cli/geocom_command.cpp
-  cli/version_command.cpp
 )
 target_include_directories(gyrorts_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(gyrorts_service PRIVATE GYRORTS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gyrorts_service
-  PUBLIC gyrorts_geo gyrorts_drivers nlohmann_json::nlohmann_json PkgConfig::PQXX
+  PUBLIC gyrorts_geo gyrorts_drivers gyrorts_cli nlohmann_json::nlohmann_json PkgConfig::PQXX
   PRIVATE gyrorts_warnings)
 
 # Each subfolder appends its sources to gyrorts_service with target_sources().
@@ -22,8 +20,9 @@ add_executable(gyrorts
   main.cpp
   cli/commands.cpp
   cli/serve_command.cpp
+  cli/version_command.cpp
   ${PROJECT_SOURCE_DIR}/api/service_backend.cpp
 )
 target_compile_definitions(gyrorts PRIVATE
   GYRORTS_DEFAULT_DASHBOARD_DIR="${PROJECT_SOURCE_DIR}/api/dashboard")
-target_link_libraries(gyrorts PRIVATE gyrorts_service gyrorts_api gyrorts_warnings)
+target_link_libraries(gyrorts PRIVATE gyrorts_service gyrorts_api gyrorts_version gyrorts_warnings)

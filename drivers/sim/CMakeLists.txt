@@ -19,8 +19,8 @@ add_library(gyrorts_sim STATIC
 )
 target_include_directories(gyrorts_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gyrorts_sim
-  PUBLIC gyrorts_drivers gyrorts_geo nlohmann_json::nlohmann_json
+  PUBLIC gyrorts_drivers gyrorts_geo gyrorts_cli nlohmann_json::nlohmann_json
   PRIVATE gyrorts_warnings)
 
 add_executable(gyrorts-sim main.cpp)
-target_link_libraries(gyrorts-sim PRIVATE gyrorts_sim gyrorts_warnings)
+target_link_libraries(gyrorts-sim PRIVATE gyrorts_sim gyrorts_version gyrorts_warnings)

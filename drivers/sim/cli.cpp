@@ -1,19 +1,27 @@
 // cli.cpp: parsing of gyrorts-sim's options.
 #include "drivers/sim/cli.hpp"
 
+#include "drivers/cli/options.hpp"
+
 #include <boost/asio/ip/address.hpp>
 
+#include <array>
 #include <charconv>
 
 namespace gyrorts::sim {
 
 const char* const usage_text =
-    "usage: gyrorts-sim --scene FILE --listen HOST:PORT [--control HOST:PORT]\n"
-    "                   [--truth-log FILE] [--seed N]\n"
+    "usage: gyrorts-sim --scene FILE --listen HOST:PORT [OPTIONS]\n"
     "  Serves GeoCOM on --listen (one client at a time) and, with --control, the control\n"
     "  endpoint (HTTP, loopback only). Port 0 picks a free port. On start it prints one JSON\n"
     "  line {\"geocom_port\":N,\"control_port\":M} on stdout. SIGINT/SIGTERM stop it (exit 0).\n"
-    "  See docs/simulator.md.\n";
+    "  --scene FILE          the scene (config/scenes/*.json, docs/simulator.md)\n"
+    "  --listen HOST:PORT    the GeoCOM port (a numeric address)\n"
+    "  --control HOST:PORT   the control endpoint (a loopback address)\n"
+    "  --truth-log FILE      write the truth of every observation there (JSON lines)\n"
+    "  --seed N              the noise seed (default: the scene's)\n"
+    "  -h, --help            this text     --version  the version and git commit\n"
+    "  Exit: 0 stopped by a signal, 1 a port cannot be bound, 2 bad usage or an invalid scene.\n";
 
 std::optional<host_port> parse_host_port(const std::string& text) {
   const auto colon = text.rfind(':');
@@ -40,43 +48,48 @@ bool is_loopback(const std::string& host) {
 }
 
 std::variant<cli_options, cli_error> parse_cli(const std::vector<std::string>& args) {
+  static constexpr std::array<cli::option, 5> known{{
+      {"--scene", "FILE"},
+      {"--listen", "HOST:PORT"},
+      {"--control", "HOST:PORT"},
+      {"--truth-log", "FILE"},
+      {"--seed", "N"},
+  }};
   cli_options out;
-  bool have_listen = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "-h" || a == "--help") {
-      out.help = true;
-      return out;
-    }
-    if (i + 1 >= args.size()) return cli_error{a + " needs a value (or is not an option)"};
-    const std::string& value = args[++i];
-    if (a == "--scene") {
-      out.scene = value;
-    } else if (a == "--listen" || a == "--control") {
-      const auto hp = parse_host_port(value);
-      if (!hp) return cli_error{a + ": expected HOST:PORT with a numeric address, got " + value};
-      if (a == "--listen") {
+  try {
+    const auto parsed = cli::parse(args, known);
+    out.help = parsed.help;
+    out.version = parsed.version;
+    if (out.help || out.version) return out;
+    out.scene = parsed.get("--scene").value_or("");
+    out.truth_log = parsed.get("--truth-log").value_or("");
+    for (const char* name : {"--listen", "--control"}) {
+      const auto value = parsed.get(name);
+      if (!value) continue;
+      const auto hp = parse_host_port(*value);
+      if (!hp)
+        return cli_error{std::string("option '") + name +
+                         "': expected HOST:PORT with a numeric address, got '" + *value + "'"};
+      if (std::string_view(name) == "--listen") {
         out.listen = *hp;
-        have_listen = true;
       } else {
-        if (!is_loopback(hp->host)) return cli_error{"--control must be on loopback"};
+        if (!is_loopback(hp->host))
+          return cli_error{"option '--control': must be a loopback address, got '" + *value + "'"};
         out.control = *hp;
       }
-    } else if (a == "--truth-log") {
-      out.truth_log = value;
-    } else if (a == "--seed") {
-      std::uint64_t seed = 0;
-      const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), seed);
-      if (ec != std::errc{} || end != value.data() + value.size()) {
-        return cli_error{"--seed: expected a non-negative integer, got " + value};
-      }
-      out.seed = seed;
-    } else {
-      return cli_error{"unknown option " + a};
     }
+    if (const auto seed = parsed.get("--seed")) {
+      std::uint64_t value = 0;
+      const auto [end, ec] = std::from_chars(seed->data(), seed->data() + seed->size(), value);
+      if (seed->empty() || ec != std::errc{} || end != seed->data() + seed->size())
+        return cli_error{"option '--seed': expected a non-negative integer, got '" + *seed + "'"};
+      out.seed = value;
+    }
+    if (out.scene.empty()) return cli_error{"option '--scene' is required"};
+    if (!parsed.has("--listen")) return cli_error{"option '--listen' is required"};
+  } catch (const cli::usage_error& e) {
+    return cli_error{e.what()};
   }
-  if (out.scene.empty()) return cli_error{"--scene is required"};
-  if (!have_listen) return cli_error{"--listen is required"};
   return out;
 }
 

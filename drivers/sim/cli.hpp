@@ -20,14 +20,16 @@ struct cli_options {
   std::optional<host_port> control;
   std::string truth_log;
   std::optional<std::uint64_t> seed;
-  bool help = false;
+  bool help = false;     // --help: print usage_text
+  bool version = false;  // --version
 };
 
 struct cli_error {
   std::string message;
 };
 
-// gyrorts-sim --scene FILE --listen HOST:PORT [--control HOST:PORT] [--truth-log FILE] [--seed N]
+// gyrorts-sim --scene FILE --listen HOST:PORT [--control HOST:PORT] [--truth-log FILE] [--seed N];
+// the message of a cli_error is the shared parser's wording.
 std::variant<cli_options, cli_error> parse_cli(const std::vector<std::string>& args);
 std::optional<host_port> parse_host_port(const std::string& text);
 bool is_loopback(const std::string& host);

@@ -1,5 +1,7 @@
 // main.cpp: gyrorts-sim: load the scene, bind the GeoCOM and control ports, print them, run until
 // SIGINT/SIGTERM (exit 0). Exit 2 for bad usage or an invalid scene, 1 when a port cannot be bound.
+#include "drivers/cli/options.hpp"
+#include "drivers/cli/version.hpp"
 #include "drivers/sim/cli.hpp"
 #include "drivers/sim/control_server.hpp"
 #include "drivers/sim/geocom_server.hpp"
@@ -25,13 +27,16 @@ using namespace gyrorts::sim;
 
 int main(int argc, char** argv) {
   const auto parsed = parse_cli(std::vector<std::string>(argv + 1, argv + argc));
-  if (const auto* error = std::get_if<cli_error>(&parsed)) {
-    std::cerr << "gyrorts-sim: " << error->message << "\n" << usage_text;
-    return 2;
-  }
+  if (const auto* error = std::get_if<cli_error>(&parsed))
+    return gyrorts::cli::report_usage_error(std::cerr, "gyrorts-sim", error->message,
+                                            gyrorts::cli::first_line(usage_text));
   const auto& options = std::get<cli_options>(parsed);
   if (options.help) {
     std::cout << usage_text;
+    return 0;
+  }
+  if (options.version) {
+    std::cout << gyrorts::build::version_line("gyrorts-sim") << "\n";
     return 0;
   }
 

@@ -17,9 +17,10 @@ std::span<const command> commands() {
   static const std::array table{
       command{"serve", "run the service (--config FILE)", serve_command},
       command{"version", "print the version", version_command},
-      command{"geo", "meridian convergence and scale, gyro error (geo help)", geo_command},
+      command{"geo", "meridian convergence and scale, gyro error (geo --help)", geo_command},
       command{"migrate", "apply the database migrations (--db URL)", migrate_command},
-      command{"geocom", "send one GeoCOM request, print the reply as JSON", geocom_command},
+      command{"geocom", "send one GeoCOM request, print the reply as JSON (--connect HOST:PORT)",
+              geocom_command},
       command{"report", "the paper's Tables 2-4, passes and SVG plots of stored tracks",
               report_command},
   };

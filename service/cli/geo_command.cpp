@@ -1,4 +1,5 @@
 // geo_command.cpp: `gyrorts geo convergence|ellipse-gyro`, the geodetic core from the command line.
+#include "drivers/cli/options.hpp"
 #include "geo/angles.hpp"
 #include "geo/crs.hpp"
 #include "geo/statistics.hpp"
@@ -14,47 +15,61 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace gyrorts::cli {
 
 namespace {
 
+constexpr std::string_view convergence_usage =
+    "usage: gyrorts geo convergence --lat DEG --lon DEG [--crs CRS] [--pretty]\n"
+    "  The meridian convergence and the scale factor at a point (CGCS2000 3-degree zone unless\n"
+    "  --crs names another CRS), as one JSON document (--pretty indents it).\n"
+    "  Exit: 0 done, 2 bad usage or bad input.\n";
+constexpr std::string_view ellipse_usage =
+    "usage: gyrorts geo ellipse-gyro --major M --distance M [--pretty]\n"
+    "  The gyro azimuth error that a position error ellipse's major semi-axis implies at a\n"
+    "  distance, as one JSON document (--pretty indents it).\n"
+    "  Exit: 0 done, 2 bad usage or bad input.\n";
 constexpr std::string_view usage_text =
-    "usage: gyrorts geo convergence --lat DEG --lon DEG [--crs CRS]\n"
-    "       gyrorts geo ellipse-gyro --major M --distance M\n";
+    "usage: gyrorts geo convergence|ellipse-gyro [OPTIONS]\n"
+    "  gyrorts geo convergence --lat DEG --lon DEG [--crs CRS] [--pretty]\n"
+    "  gyrorts geo ellipse-gyro --major M --distance M [--pretty]\n"
+    "  'gyrorts geo SUBCOMMAND --help' describes each.\n";
 
-// Bad usage or input: reported on one line, exit code 2.
-struct bad_input : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
+// Bad usage or input: reported on one line and the usage line, exit code 2.
+using bad_input = cli::usage_error;
+
+// The options of a geo subcommand: each known one at most once, no positionals.
+struct options {
+  std::map<std::string, std::string> values;
+  bool help = false;
+  bool pretty = false;
+  const std::string& at(const std::string& name) const { return values.at(name); }
+  auto find(const std::string& name) const { return values.find(name); }
+  auto end() const { return values.end(); }
 };
 
-// --name value pairs; every name must be one of `allowed`, and appear once.
-std::map<std::string, std::string> parse_options(std::span<char* const> args,
-                                                 std::initializer_list<std::string_view> allowed) {
-  std::map<std::string, std::string> out;
-  for (std::size_t i = 0; i < args.size(); i += 2) {
-    const std::string_view name = args[i];
-    bool known = false;
-    for (std::string_view a : allowed) known = known || a == name;
-    if (!known) throw bad_input("unknown option '" + std::string(name) + "'");
-    if (i + 1 >= args.size()) throw bad_input("option " + std::string(name) + " needs a value");
-    if (!out.emplace(std::string(name), args[i + 1]).second) {
-      throw bad_input("option " + std::string(name) + " given twice");
-    }
-  }
+options parse_options(std::span<char* const> args, std::initializer_list<cli::option> allowed) {
+  std::vector<cli::option> known(allowed);
+  known.push_back({"--pretty", ""});
+  const auto parsed = cli::parse(args, known);
+  options out;
+  out.help = parsed.help || parsed.version;
+  out.pretty = parsed.has("--pretty");
+  for (const auto& [name, value] : parsed.values)
+    if (name != "--pretty") out.values.emplace(name, value);
   return out;
 }
 
-double number_option(const std::map<std::string, std::string>& options, const std::string& name) {
-  const auto it = options.find(name);
-  if (it == options.end()) throw bad_input("missing " + name);
-  const std::string& text = it->second;
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
-    throw bad_input(name + " '" + text + "' is not a number");
-  }
-  return value;
+double number_option(const options& o, const std::string& name) {
+  const auto it = o.find(name);
+  if (it == o.end()) throw bad_input("option '" + name + "' is required");
+  return cli::to_double(name, it->second);
+}
+
+void print(const nlohmann::json& out, bool pretty) {
+  std::cout << (pretty ? out.dump(2) : out.dump()) << "\n";
 }
 
 // JSON number, or null when the value is not defined (a CRS without a central meridian).
@@ -63,7 +78,11 @@ nlohmann::json number_or_null(double value) {
 }
 
 int convergence(std::span<char* const> args) {
-  const auto options = parse_options(args, {"--lat", "--lon", "--crs"});
+  const auto options = parse_options(args, {{"--lat", "DEG"}, {"--lon", "DEG"}, {"--crs", "CRS"}});
+  if (options.help) {
+    std::cout << convergence_usage;
+    return 0;
+  }
   const double lat = number_option(options, "--lat");
   const double lon = number_option(options, "--lon");
   if (lat < -90.0 || lat > 90.0)
@@ -97,38 +116,52 @@ int convergence(std::span<char* const> args) {
        number_or_null(geo::rad_to_arcsec(geo::convergence_approx(lat, lon, cm)))},
       {"scale_factor", factors.scale_factor},
   };
-  std::cout << out.dump() << "\n";
+  print(out, options.pretty);
   return 0;
 }
 
 int ellipse_gyro(std::span<char* const> args) {
-  const auto options = parse_options(args, {"--major", "--distance"});
+  const auto options = parse_options(args, {{"--major", "M"}, {"--distance", "M"}});
+  if (options.help) {
+    std::cout << ellipse_usage;
+    return 0;
+  }
   const double major = number_option(options, "--major");
   const double distance = number_option(options, "--distance");
   if (major < 0.0) throw bad_input("--major must not be negative");
   if (!(distance > 0.0)) throw bad_input("--distance must be positive");
   const nlohmann::json out{
       {"gyro_error_arcsec", geo::rad_to_arcsec(geo::gyro_error_estimate(major, distance))}};
-  std::cout << out.dump() << "\n";
+  print(out, options.pretty);
   return 0;
 }
 
 }  // namespace
 
 int geo_command(std::span<char* const> args) {
+  std::string_view program = "gyrorts geo", usage = usage_text;
   try {
     if (args.empty()) throw bad_input("missing subcommand (convergence or ellipse-gyro)");
     const std::string_view sub = args[0];
-    if (sub == "convergence") return convergence(args.subspan(1));
-    if (sub == "ellipse-gyro") return ellipse_gyro(args.subspan(1));
-    if (sub == "--help" || sub == "help") {
+    if (sub == "convergence") {
+      program = "gyrorts geo convergence";
+      usage = convergence_usage;
+      return convergence(args.subspan(1));
+    }
+    if (sub == "ellipse-gyro") {
+      program = "gyrorts geo ellipse-gyro";
+      usage = ellipse_usage;
+      return ellipse_gyro(args.subspan(1));
+    }
+    if (sub == "--help" || sub == "-h" || sub == "help") {
       std::cout << usage_text;
       return 0;
     }
+    if (sub.starts_with("-"))
+      throw bad_input("unknown option '" + std::string(sub.substr(0, sub.find('='))) + "'");
     throw bad_input("unknown subcommand '" + std::string(sub) + "'");
   } catch (const bad_input& e) {
-    std::cerr << "gyrorts geo: " << e.what() << "\n";
-    return 2;
+    return cli::report_usage_error(std::cerr, program, e.what(), cli::first_line(usage));
   }
 }
 

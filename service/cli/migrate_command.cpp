@@ -1,8 +1,10 @@
 // migrate_command.cpp: `gyrorts migrate --db URL [--migrations DIR]`: applies pending migrations.
+#include "drivers/cli/options.hpp"
 #include "service/cli/command.hpp"
 #include "service/store/migrations.hpp"
 #include "service/store/pg_util.hpp"
 
+#include <array>
 #include <cstdlib>
 #include <iostream>
 #include <optional>
@@ -13,34 +15,36 @@ namespace gyrorts::cli {
 
 namespace {
 
+constexpr const char* usage_text =
+    "usage: gyrorts migrate [--db URL] [--migrations DIR]\n"
+    "  Applies the pending migrations in order.\n"
+    "  --db URL          PostgreSQL URL (default: $GYRORTS_DB_URL)\n"
+    "  --migrations DIR  the NNNN_name.sql files (default: $GYRORTS_MIGRATIONS_DIR,\n"
+    "                    else found next to the executable, else ./migrations)\n"
+    "  -h, --help        this text     --version  the version and git commit\n"
+    "  Exit: 0 done, 1 failed (the database, a migration), 2 bad usage.\n";
+
 int usage(const std::string& why) {
-  std::cerr << "gyrorts migrate: " << why
-            << "\nusage: gyrorts migrate [--db URL] [--migrations DIR]\n"
-               "  --db URL          PostgreSQL URL (default: $GYRORTS_DB_URL)\n"
-               "  --migrations DIR  the NNNN_name.sql files (default: $GYRORTS_MIGRATIONS_DIR,\n"
-               "                    else found next to the executable, else ./migrations)\n";
-  return 2;
+  return cli::report_usage_error(std::cerr, "gyrorts migrate", why, cli::first_line(usage_text));
 }
 
 }  // namespace
 
 int migrate_command(std::span<char* const> args) {
-  std::optional<std::string> db;
-  std::optional<std::filesystem::path> dir;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string_view a = args[i];
-    if ((a == "--db" || a == "--migrations") && i + 1 < args.size()) {
-      if (a == "--db")
-        db = args[++i];
-      else
-        dir = std::filesystem::path(args[++i]);
-    } else if (a == "--help" || a == "-h") {
-      usage("applies the migrations in order");
-      return 0;
-    } else {
-      return usage("unexpected argument '" + std::string(a) + "'");
-    }
+  static constexpr std::array<cli::option, 2> known{{{"--db", "URL"}, {"--migrations", "DIR"}}};
+  cli::parsed_args parsed;
+  try {
+    parsed = cli::parse(args, known);
+  } catch (const cli::usage_error& e) {
+    return usage(e.what());
   }
+  if (parsed.help || parsed.version) {
+    std::cout << usage_text;
+    return 0;
+  }
+  std::optional<std::string> db = parsed.get("--db");
+  std::optional<std::filesystem::path> dir;
+  if (const auto m = parsed.get("--migrations")) dir = std::filesystem::path(*m);
   if (!db) {
     if (const char* env = std::getenv("GYRORTS_DB_URL"); env != nullptr && *env != '\0') db = env;
   }

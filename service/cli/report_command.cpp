@@ -1,5 +1,6 @@
 // report_command.cpp: `gyrorts report`: the paper's Tables 2-4, passes and SVG plots of stored
 // tracks.
+#include "drivers/cli/options.hpp"
 #include "service/analysis/passes.hpp"
 #include "service/analysis/report_plots.hpp"
 #include "service/analysis/report_tables.hpp"
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -38,9 +40,16 @@ constexpr const char* usage_text =
     "  --from T, --to T          ISO 8601 bounds on the measurement epoch (inclusive)\n"
     "  --format json|table|markdown (default json)   --paper FILE  paper-tables.csv beside\n"
     "  --svg DIR                 write errors.svg, scatter.svg and plan.svg there\n"
-    "  --passes                  split the tracks into passes; --min-pass-length M (default 10)\n";
+    "  --passes                  split the tracks into passes; --min-pass-length M (default 10)\n"
+    "  --pretty                  indent the JSON (--format json prints one compact document)\n"
+    "  -h, --help                this text     --version  the version and git commit\n"
+    "  Exit: 0 done, 1 failed (no fixes in the range, the database), 2 bad usage or input.\n";
 
-struct usage_error : std::runtime_error {
+// Bad usage of the command line (the usage line follows the message).
+using usage_error = cli::usage_error;
+
+// Bad input beyond the command line (files, the config): the message only.
+struct input_error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
@@ -57,6 +66,8 @@ struct options {
   std::string svg_dir;
   bool passes = false;
   double min_pass_length = 10.0;
+  bool pretty = false;
+  bool help = false;
 };
 
 std::optional<geo::grid_point> parse_point(const std::string& text) {
@@ -74,58 +85,69 @@ std::optional<geo::grid_point> parse_point(const std::string& text) {
 }
 
 options parse_args(std::span<char* const> args) {
+  static constexpr std::array<cli::option, 14> known{{
+      {"--db", "URL"},
+      {"--target", "ID", true},
+      {"--truth", "N,E,H"},
+      {"--truth-file", "FILE"},
+      {"--control-point", "N,E,H|ID"},
+      {"--config", "FILE"},
+      {"--from", "T"},
+      {"--to", "T"},
+      {"--format", "json|table|markdown"},
+      {"--paper", "FILE"},
+      {"--svg", "DIR"},
+      {"--passes", ""},
+      {"--min-pass-length", "M"},
+      {"--pretty", ""},
+  }};
   options o;
+  const auto parsed = cli::parse(args, known);
+  o.help = parsed.help || parsed.version;
+  if (o.help) return o;
   if (const char* env = std::getenv("GYRORTS_DB_URL"); env && *env) o.db = env;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string a = args[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw usage_error(a + " needs a value");
-      return args[++i];
-    };
+  for (const auto& [a, v] : parsed.values) {
     const auto time = [&](const std::string& text) {
       const auto t = service::parse_utc(text);
-      if (!t) throw usage_error(a + ": not an ISO 8601 time: " + text);
+      if (!t) throw usage_error("option '" + a + "': not an ISO 8601 time: '" + text + "'");
       return *t;
     };
     if (a == "--db") {
-      o.db = value();
+      o.db = v;
     } else if (a == "--target") {
-      o.targets.push_back(value());
-      if (o.targets.back().empty()) throw usage_error("--target needs an id");
+      o.targets.push_back(v);
+      if (o.targets.back().empty()) throw usage_error("option '--target' needs an id");
     } else if (a == "--truth") {
-      const std::string text = value();
-      o.truth = parse_point(text);
-      if (!o.truth) throw usage_error("--truth must be N,E,H (three numbers), not " + text);
+      o.truth = parse_point(v);
+      if (!o.truth)
+        throw usage_error("option '--truth': expected N,E,H (three numbers), got '" + v + "'");
     } else if (a == "--truth-file") {
-      o.truth_file = value();
+      o.truth_file = v;
     } else if (a == "--control-point") {
-      o.control_point = value();
+      o.control_point = v;
     } else if (a == "--config") {
-      o.config_path = value();
+      o.config_path = v;
     } else if (a == "--from") {
-      o.from = time(value());
+      o.from = time(v);
     } else if (a == "--to") {
-      o.to = time(value());
+      o.to = time(v);
     } else if (a == "--format") {
-      const std::string f = value();
-      const auto parsed = service::report_format_from(f);
-      if (!parsed) throw usage_error("--format must be json, table or markdown, not " + f);
-      o.format = *parsed;
+      const auto parsed_format = service::report_format_from(v);
+      if (!parsed_format)
+        throw usage_error("option '--format': expected json, table or markdown, got '" + v + "'");
+      o.format = *parsed_format;
     } else if (a == "--paper") {
-      o.paper_path = value();
+      o.paper_path = v;
     } else if (a == "--svg") {
-      o.svg_dir = value();
+      o.svg_dir = v;
     } else if (a == "--passes") {
       o.passes = true;
+    } else if (a == "--pretty") {
+      o.pretty = true;
     } else if (a == "--min-pass-length") {
-      const std::string text = value();
-      char* end = nullptr;
-      o.min_pass_length = std::strtod(text.c_str(), &end);
-      if (text.empty() || *end != '\0' || !(o.min_pass_length > 0.0) ||
-          !std::isfinite(o.min_pass_length))
-        throw usage_error("--min-pass-length must be a positive number of metres");
-    } else {
-      throw usage_error("unknown argument " + a);
+      o.min_pass_length = cli::to_double(a, v);
+      if (!(o.min_pass_length > 0.0))
+        throw usage_error("option '--min-pass-length': must be a positive number of metres");
     }
   }
   if (o.db.empty()) throw usage_error("no database: give --db URL or set GYRORTS_DB_URL");
@@ -142,7 +164,7 @@ options parse_args(std::span<char* const> args) {
 // ({"targets": [{"id","northing","easting","height"}]}); in the file's order.
 std::vector<std::pair<std::string, geo::grid_point>> read_truth_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw usage_error("cannot read the truth file " + path);
+  if (!in) throw input_error("cannot read the truth file " + path);
   std::stringstream text;
   text << in.rdbuf();
   const std::string content = text.str();
@@ -157,7 +179,7 @@ std::vector<std::pair<std::string, geo::grid_point>> read_truth_file(const std::
             geo::grid_point{t.at("northing").get<double>(), t.at("easting").get<double>(),
                             t.at("height").get<double>()});
     } catch (const nlohmann::json::exception& e) {
-      throw usage_error(path + ": not a truth document: " + e.what());
+      throw input_error(path + ": not a truth document: " + e.what());
     }
   } else {
     std::stringstream lines(content);
@@ -170,12 +192,12 @@ std::vector<std::pair<std::string, geo::grid_point>> read_truth_file(const std::
           comma == std::string::npos ? std::nullopt : parse_point(line.substr(comma + 1));
       if (!point) {
         if (out.empty() && n == 1) continue;  // a header
-        throw usage_error(path + ":" + std::to_string(n) + ": expected ID,N,E,H");
+        throw input_error(path + ":" + std::to_string(n) + ": expected ID,N,E,H");
       }
       out.emplace_back(line.substr(0, comma), *point);
     }
   }
-  if (out.empty()) throw usage_error(path + ": no targets");
+  if (out.empty()) throw input_error(path + ": no targets");
   return out;
 }
 
@@ -190,9 +212,9 @@ std::optional<service::plan_marker> control_point_of(const options& o,
   if (!o.control_point.empty()) {
     if (const auto p = parse_point(o.control_point))
       return service::plan_marker{"control point", *p};
-    if (!config) throw usage_error("--control-point " + o.control_point + " needs --config FILE");
+    if (!config) throw input_error("--control-point " + o.control_point + " needs --config FILE");
     const auto* cp = config->find_control_point(o.control_point);
-    if (!cp) throw usage_error("unknown control point " + o.control_point + " in " + o.config_path);
+    if (!cp) throw input_error("unknown control point " + o.control_point + " in " + o.config_path);
     return marker(*cp);
   }
   if (!config || fixes.empty()) return std::nullopt;
@@ -230,17 +252,17 @@ int run(const options& o) {
     try {
       config = service::load_config(o.config_path);
     } catch (const service::config_error& e) {
-      throw usage_error(o.config_path + ": " + e.what());
+      throw input_error(o.config_path + ": " + e.what());
     }
   }
   if (o.truth && o.control_point.empty() && !config)
-    throw usage_error("the relative RMSE needs --control-point N,E,H or --config FILE");
+    throw input_error("the relative RMSE needs --control-point N,E,H or --config FILE");
   std::vector<std::pair<std::string, std::optional<geo::grid_point>>> wanted;
   if (o.truth) {
     wanted.emplace_back(o.targets.front(), *o.truth);
   } else if (!o.truth_file.empty()) {
     if (o.control_point.empty() && !config)
-      throw usage_error("the relative RMSE needs --control-point N,E,H or --config FILE");
+      throw input_error("the relative RMSE needs --control-point N,E,H or --config FILE");
     const auto truths = read_truth_file(o.truth_file);
     if (o.targets.empty())
       for (const auto& [id, p] : truths) wanted.emplace_back(id, p);
@@ -248,7 +270,7 @@ int run(const options& o) {
       const auto it =
           std::find_if(truths.begin(), truths.end(), [&](const auto& t) { return t.first == id; });
       if (it == truths.end())
-        throw usage_error("no truth for target " + id + " in " + o.truth_file);
+        throw input_error("no truth for target " + id + " in " + o.truth_file);
       wanted.emplace_back(id, it->second);
     }
   } else {
@@ -259,7 +281,7 @@ int run(const options& o) {
     try {
       paper = service::read_paper_tables(o.paper_path);
     } catch (const std::runtime_error& e) {
-      throw usage_error(e.what());
+      throw input_error(e.what());
     }
   }
 
@@ -282,7 +304,7 @@ int run(const options& o) {
     nlohmann::json obj{{"target", t.target}, {"n", t.fixes.size()}};
     if (t.truth) {
       const auto cp = control_point_of(o, config ? &*config : nullptr, t.fixes);
-      if (!cp) throw usage_error("no control point for " + t.target + ": give --control-point");
+      if (!cp) throw input_error("no control point for " + t.target + ": give --control-point");
       std::vector<geo::grid_point> positions;
       for (const auto& f : t.fixes) positions.push_back(f.position);
       analyses.push_back(service::analyse_track(t.target, positions, *t.truth, cp->position));
@@ -307,7 +329,7 @@ int run(const options& o) {
   if (o.format == service::report_format::json) {
     const bool single = o.targets.size() == 1;
     const nlohmann::json out = single ? objects.front() : nlohmann::json{{"targets", objects}};
-    std::cout << out.dump(2) << "\n";
+    std::cout << (o.pretty ? out.dump(2) : out.dump()) << "\n";
   } else {
     if (!analyses.empty()) std::cout << service::format_tables(analyses, o.format, paper);
     for (const auto& [id, list] : passes)
@@ -343,14 +365,20 @@ std::string one_line(std::string text) {
 }  // namespace
 
 int report_command(std::span<char* const> args) {
-  for (const auto* a : args)
-    if (std::string_view(a) == "--help" || std::string_view(a) == "-h") {
-      std::cout << usage_text;
-      return 0;
-    }
+  options o;
   try {
-    return run(parse_args(args));
+    o = parse_args(args);
   } catch (const usage_error& e) {
+    return cli::report_usage_error(std::cerr, "gyrorts report", one_line(e.what()),
+                                   cli::first_line(usage_text));
+  }
+  if (o.help) {
+    std::cout << usage_text;
+    return 0;
+  }
+  try {
+    return run(o);
+  } catch (const input_error& e) {
     std::cerr << "gyrorts report: " << one_line(e.what()) << "\n";
     return 2;
   } catch (const service::store::db_unavailable& e) {

@@ -1,6 +1,7 @@
 // serve_command.cpp: `gyrorts serve`: config, migrations, store, stations, API, graceful shutdown.
 #include "api/server.hpp"
 #include "api/service_backend.hpp"
+#include "drivers/cli/options.hpp"
 #include "geo/crs.hpp"
 #include "service/cli/command.hpp"
 #include "service/config/config.hpp"
@@ -15,10 +16,13 @@
 #include <boost/asio/detached.hpp>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/address.hpp>
+#include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/thread_pool.hpp>
 #include <boost/asio/use_awaitable.hpp>
 
+#include <array>
 #include <cstdlib>
 #include <iostream>
 #include <optional>
@@ -31,6 +35,21 @@ namespace asio = boost::asio;
 
 namespace {
 
+constexpr const char* usage_text =
+    "usage: gyrorts serve --config FILE [OPTIONS]\n"
+    "  Runs the service: the stations of the configuration, the REST and WebSocket API, the\n"
+    "  store. SIGINT/SIGTERM stop it gracefully (exit 0).\n"
+    "  --config FILE              the service configuration (docs/configuration.md)\n"
+    "  --check                    validate the configuration and the options, then exit\n"
+    "  --listen HOST:PORT         override api.listen (a host name must resolve to an address\n"
+    "                             of this machine)\n"
+    "  --db URL                   override database.url (also $GYRORTS_DB_URL)\n"
+    "  --instrument STATION=HOST:PORT   a station's instrument over TCP (repeatable)\n"
+    "  --migrations DIR           the migrations (default: found next to the executable)\n"
+    "  --threads N                I/O threads, 1..64 (default 2)\n"
+    "  -h, --help                 this text     --version  the version and git commit\n"
+    "  Exit: 0 done, 1 failed (cannot listen, migrations), 2 bad usage or configuration.\n";
+
 struct serve_options {
   std::string config_path;
   std::optional<std::string> listen;
@@ -39,40 +58,32 @@ struct serve_options {
   std::optional<std::filesystem::path> migrations;
   int threads = 2;
   bool check = false;  // --check: validate the configuration and the flags, then exit
+  bool help = false;
 };
 
-[[noreturn]] void usage_error(const std::string& message) {
-  throw service::config_error("command line", message);
-}
-
 serve_options parse_args(std::span<char* const> args) {
+  static constexpr std::array<cli::option, 7> known{{
+      {"--config", "FILE"},
+      {"--check", ""},
+      {"--listen", "HOST:PORT"},
+      {"--db", "URL"},
+      {"--instrument", "STATION=HOST:PORT", true},
+      {"--migrations", "DIR"},
+      {"--threads", "N"},
+  }};
   serve_options o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string a = args[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) usage_error(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--config") {
-      o.config_path = value();
-    } else if (a == "--check") {
-      o.check = true;
-    } else if (a == "--listen") {
-      o.listen = value();
-    } else if (a == "--db") {
-      o.db = value();
-    } else if (a == "--instrument") {
-      o.instruments.push_back(value());
-    } else if (a == "--migrations") {
-      o.migrations = value();
-    } else if (a == "--threads") {
-      o.threads = std::atoi(value().c_str());
-      if (o.threads < 1 || o.threads > 64) usage_error("--threads must be 1..64");
-    } else {
-      usage_error("unknown argument " + a);
-    }
-  }
-  if (o.config_path.empty()) usage_error("--config FILE is required");
+  const auto p = cli::parse(args, known);
+  o.help = p.help || p.version;
+  if (o.help) return o;
+  o.config_path = p.get("--config").value_or("");
+  o.check = p.has("--check");
+  o.listen = p.get("--listen");
+  o.db = p.get("--db");
+  o.instruments = p.all("--instrument");
+  if (const auto m = p.get("--migrations")) o.migrations = *m;
+  if (const auto t = p.get("--threads"))
+    o.threads = static_cast<int>(cli::to_integer("--threads", *t, 1, 64));
+  if (o.config_path.empty()) throw cli::usage_error("option '--config' is required");
   return o;
 }
 
@@ -87,6 +98,36 @@ std::pair<std::string, std::uint16_t> split_host_port(const std::string& text,
   if (port_text.empty() || *end != '\0' || port < 0 || port > 65535)
     throw service::config_error(key, "port must be 0..65535");
   return {text.substr(0, colon), static_cast<std::uint16_t>(port)};
+}
+
+// The address serve binds for api.listen: a numeric address or a host name resolved here, and in
+// either case an address of this machine. `serve --check` and `serve` both take it from here, so
+// the check refuses exactly what serve would.
+std::pair<std::string, std::uint16_t> listen_address(const std::string& listen) {
+  auto [host, port] = split_host_port(listen, "/api/listen");
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
+  boost::system::error_code ec;
+  auto address = asio::ip::make_address(host, ec);
+  asio::io_context io;
+  if (ec) {
+    asio::ip::tcp::resolver resolver(io);
+    const auto found =
+        resolver.resolve(host, std::to_string(port), asio::ip::resolver_base::numeric_service, ec);
+    if (ec || found.empty())
+      throw service::config_error("/api/listen",
+                                  "cannot resolve the host '" + host + "': " + ec.message());
+    address = found.begin()->endpoint().address();
+  }
+  asio::ip::tcp::acceptor probe(io);
+  probe.open(address.is_v4() ? asio::ip::tcp::v4() : asio::ip::tcp::v6(), ec);
+  if (!ec) probe.bind({address, 0}, ec);
+  if (ec)
+    throw service::config_error("/api/listen", "'" + address.to_string() +
+                                                   "' is not an address this machine can listen "
+                                                   "on: " +
+                                                   ec.message());
+  return {address.to_string(), port};
 }
 
 void apply_overrides(service::service_config& c, const serve_options& o) {
@@ -109,12 +150,12 @@ void apply_overrides(service::service_config& c, const serve_options& o) {
     }
     if (!found) throw service::config_error("--instrument", "unknown station \"" + id + "\"");
   }
-  split_host_port(c.api.listen, "/api/listen");
 }
 
-api::server_config server_config_of(const service::service_config& c) {
+api::server_config server_config_of(const service::service_config& c,
+                                    const std::pair<std::string, std::uint16_t>& listen) {
   api::server_config s;
-  const auto [host, port] = split_host_port(c.api.listen, "/api/listen");
+  const auto& [host, port] = listen;
   s.address = host;
   s.port = port;
   s.max_connections = c.api.max_connections;
@@ -148,10 +189,21 @@ api::server_config server_config_of(const service::service_config& c) {
 int serve_command(std::span<char* const> args) {
   service::service_config config;
   serve_options options;
+  std::pair<std::string, std::uint16_t> listen;
   try {
     options = parse_args(args);
+  } catch (const std::invalid_argument& e) {
+    return cli::report_usage_error(std::cerr, "gyrorts serve", e.what(),
+                                   cli::first_line(usage_text));
+  }
+  if (options.help) {
+    std::cout << usage_text;
+    return 0;
+  }
+  try {
     config = service::load_config(options.config_path);
     apply_overrides(config, options);
+    listen = listen_address(config.api.listen);
     // Fail early on an unknown CRS rather than in the first station.
     if (!config.site.crs.empty()) geo::crs::from_definition(config.site.crs);
   } catch (const service::config_error& e) {
@@ -266,7 +318,7 @@ int serve_command(std::span<char* const> args) {
     };
   }
   api::service_backend backend(blocking.get_executor(), nodes, hub, sq);
-  api::server server(io, server_config_of(config), backend);
+  api::server server(io, server_config_of(config, listen), backend);
   try {
     server.start();
   } catch (const std::exception& e) {

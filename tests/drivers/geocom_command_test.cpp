@@ -111,12 +111,73 @@ TEST(GeocomCommand, UnknownNumberPassesRawTokens) {
   EXPECT_EQ(peer.peer().requests()[0].wire, "%R1Q,5008,0:raw,1");
 }
 
-TEST(GeocomCommand, NoReplyExitsTwo) {
+TEST(GeocomCommand, NoReplyExitsOne) {
   peer_thread peer([](const seen_request&) { return std::vector<step>{}; });
-  const auto o = run_command({"--connect", peer.target(), "--timeout", "100", "COM_NullProc"});
-  EXPECT_EQ(o.exit, 2);
+  const auto o = run_command({"--connect", peer.target(), "--timeout=100", "COM_NullProc"});
+  EXPECT_EQ(o.exit, 1);
   EXPECT_TRUE(o.out.empty());
-  EXPECT_NE(o.err.find("no reply"), std::string::npos);
+  EXPECT_NE(o.err.find("no reply"), std::string::npos) << o.err;
+}
+
+TEST(GeocomCommand, ClosedPortExitsOne) {
+  std::uint16_t port = 0;
+  {
+    boost::asio::io_context io;
+    boost::asio::ip::tcp::acceptor a(io, {boost::asio::ip::make_address("127.0.0.1"), 0});
+    port = a.local_endpoint().port();
+  }  // closed again: nothing listens there
+  const auto o = run_command(
+      {"--connect", "127.0.0.1:" + std::to_string(port), "--timeout", "500", "COM_NullProc"});
+  EXPECT_EQ(o.exit, 1) << o.err;
+  EXPECT_TRUE(o.out.empty());
+  EXPECT_NE(o.err.find("gyrorts geocom: no reply"), std::string::npos) << o.err;
+}
+
+// A peer answering %R1P,0,0:0 (rc 0, no values) to TMC_GetCoordinate, which returns eight.
+TEST(GeocomCommand, TooFewValuesIsAMalformedReply) {
+  peer_thread peer([](const seen_request& r) { return std::vector<step>{answer(r.parsed, 0)}; });
+  const auto o = run_command({"--connect", peer.target(), "TMC_GetCoordinate", "100", "1"});
+  EXPECT_EQ(o.exit, 1);
+  EXPECT_TRUE(o.out.empty()) << o.out;
+  EXPECT_EQ(o.err, "gyrorts geocom: TMC_GetCoordinate: malformed reply: 0 values, expected 8\n");
+  ASSERT_EQ(peer.peer().requests().size(), 1u);
+  EXPECT_EQ(peer.peer().requests()[0].wire, "%R1Q,2082,0:100,1");
+}
+
+TEST(GeocomCommand, ValueNotOfItsTypeIsAMalformedReply) {
+  peer_thread peer([](const seen_request& r) {
+    return std::vector<step>{answer(r.parsed, 0, {"1.0", "north"})};
+  });
+  const auto o = run_command({"--connect", peer.target(), "TMC_GetAngle5", "1"});
+  EXPECT_EQ(o.exit, 1);
+  EXPECT_TRUE(o.out.empty()) << o.out;
+  EXPECT_EQ(o.err,
+            "gyrorts geocom: TMC_GetAngle5: malformed reply: value 2 (v) 'north' is not of type "
+            "d\n");
+}
+
+TEST(GeocomCommand, ExtraValuesKeptAndPrettyIndents) {
+  peer_thread peer([](const seen_request& r) {
+    return std::vector<step>{answer(r.parsed, 0, {"1.25", "1.5", "9"})};
+  });
+  const auto o = run_command({"--connect=" + peer.target(), "--pretty", "TMC_GetAngle5", "1"});
+  EXPECT_EQ(o.exit, 0) << o.err;
+  EXPECT_NE(o.out.find("\n  \"rpc\": 2107"), std::string::npos) << o.out;
+  const auto j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j["values"].size(), 3u);
+  EXPECT_EQ(j["values"][0].get<double>(), 1.25);
+  EXPECT_EQ(j["values"][2], "9");
+}
+
+TEST(GeocomCommand, CompactJsonIsOneLine) {
+  peer_thread peer([](const seen_request& r) {
+    return std::vector<step>{answer(r.parsed, 0, {"1.25", "1.5"})};
+  });
+  const auto o = run_command({"--connect", peer.target(), "TMC_GetAngle5", "1"});
+  EXPECT_EQ(o.exit, 0) << o.err;
+  ASSERT_FALSE(o.out.empty());
+  EXPECT_EQ(o.out.find('\n'), o.out.size() - 1) << o.out;
+  EXPECT_EQ(o.out.find(' '), std::string::npos) << o.out;
 }
 
 TEST(GeocomCommand, BadUsageExitsTwo) {
@@ -126,6 +187,19 @@ TEST(GeocomCommand, BadUsageExitsTwo) {
   EXPECT_EQ(run_command({"--connect", "127.0.0.1:1", "TMC_SetOrientation", "abc"}).exit, 2);
   EXPECT_EQ(run_command({"--connect", "nohostport", "COM_NullProc"}).exit, 2);
   EXPECT_EQ(run_command({"--serial", "/dev/x", "--parity", "mark", "COM_NullProc"}).exit, 2);
+  EXPECT_EQ(run_command({"--connect", "127.0.0.1:1", "--timeout"}).exit, 2);
+  const auto frob = run_command({"--frob", "--connect", "127.0.0.1:1", "COM_NullProc"});
+  EXPECT_EQ(frob.exit, 2);
+  EXPECT_TRUE(frob.out.empty());
+  EXPECT_EQ(frob.err.substr(0, frob.err.find('\n')), "gyrorts geocom: unknown option '--frob'");
+  EXPECT_EQ(frob.err.substr(frob.err.find('\n') + 1, 29), "usage: gyrorts geocom (--conn");
+}
+
+TEST(GeocomCommand, HelpOnStdout) {
+  const auto o = run_command({"--help"});
+  EXPECT_EQ(o.exit, 0);
+  EXPECT_EQ(o.out.rfind("usage: gyrorts geocom", 0), 0u) << o.out;
+  EXPECT_TRUE(o.err.empty());
 }
 
 }  // namespace

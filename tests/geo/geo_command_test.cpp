@@ -102,8 +102,15 @@ TEST(GeoCommand, BadInputExits2WithOneLine) {
     EXPECT_EQ(r.code, 2) << joined;
     EXPECT_TRUE(r.out.empty()) << joined;
     ASSERT_FALSE(r.err.empty()) << joined;
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << joined << ": " << r.err;
+    // One line saying what is wrong, then the usage line.
+    const auto nl = r.err.find('\n');
+    ASSERT_NE(nl, std::string::npos) << joined << ": " << r.err;
+    EXPECT_EQ(r.err.find('\n', nl + 1), r.err.size() - 1) << joined << ": " << r.err;
+    EXPECT_EQ(r.err.compare(nl + 1, 18, "usage: gyrorts geo"), 0) << joined << ": " << r.err;
   }
+  EXPECT_EQ(run({"convergence", "--lat", "35", "--lon", "120", "--bogus", "1"}).err,
+            "gyrorts geo convergence: unknown option '--bogus'\n"
+            "usage: gyrorts geo convergence --lat DEG --lon DEG [--crs CRS] [--pretty]\n");
   EXPECT_NE(run({"convergence", "--lat", "35", "--lon", "120", "--crs", "EPSG:99999"})
                 .err.find("EPSG:99999"),
             std::string::npos);

@@ -9,7 +9,7 @@ add_executable(gyrorts-load
   report.cpp
 )
 target_include_directories(gyrorts-load PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(gyrorts-load PRIVATE gyrorts_sim PkgConfig::PQXX Threads::Threads
+target_link_libraries(gyrorts-load PRIVATE gyrorts_sim gyrorts_cli gyrorts_version PkgConfig::PQXX Threads::Threads
                                            gyrorts_warnings)
 target_compile_definitions(gyrorts-load PRIVATE
   GYRORTS_LOAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,6 +1,8 @@
 // main.cpp: gyrorts-load: simulators, the service (started here or running), stream clients, one
 // measured window, the report (JSON and a table). Exit 0 ok, 1 run failed (or --check failed),
 // 2 bad usage.
+#include "drivers/cli/options.hpp"
+#include "drivers/cli/version.hpp"
 #include "tools/load/options.hpp"
 #include "tools/load/report.hpp"
 #include "tools/load/service_process.hpp"
@@ -330,16 +332,20 @@ int run(const load_options& o) {
 
 int main(int argc, char** argv) {
   const auto parsed = parse_options(std::vector<std::string>(argv + 1, argv + argc));
-  if (const auto* e = std::get_if<usage_error>(&parsed)) {
-    if (e->message.empty()) {
-      std::cout << usage_text;
-      return 0;
-    }
-    std::cerr << "gyrorts-load: " << e->message << "\n" << usage_text;
-    return 2;
+  if (const auto* e = std::get_if<usage_error>(&parsed))
+    return gyrorts::cli::report_usage_error(std::cerr, "gyrorts-load", e->message,
+                                            gyrorts::cli::first_line(usage_text));
+  const auto& options = std::get<load_options>(parsed);
+  if (options.help) {
+    std::cout << usage_text;
+    return 0;
+  }
+  if (options.version) {
+    std::cout << gyrorts::build::version_line("gyrorts-load") << "\n";
+    return 0;
   }
   try {
-    return run(std::get<load_options>(parsed));
+    return run(options);
   } catch (const std::exception& e) {
     std::cerr << "gyrorts-load: " << e.what() << "\n";
     return 1;

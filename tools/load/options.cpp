@@ -1,22 +1,27 @@
 // options.cpp: parsing gyrorts-load's command line (defaults from the build tree).
 #include "tools/load/options.hpp"
 
+#include "drivers/cli/options.hpp"
+
 #include <unistd.h>
+#include <array>
 #include <charconv>
 #include <cstdlib>
 
 namespace gyrorts::load {
 
 const char* const usage_text =
-    "usage: gyrorts-load [--stations N] [--rate HZ] [--clients M] [--duration S] [--warmup S]\n"
-    "                    [--latency-ms MS] [--db URL | --no-db] [--service HOST:PORT]\n"
-    "                    [--sim-port-base P] [--write-config FILE] [--replay-memory N]\n"
-    "                    [--stream-queue N] [--threads T] [--setup-timeout S] [--work DIR]\n"
-    "                    [--scene FILE] [--base-config FILE] [--gyrorts BIN] [--pg-script FILE]\n"
-    "                    [--sample-interval S] [--json FILE] [--check]\n"
+    "usage: gyrorts-load [OPTIONS]\n"
+    "  [--stations N] [--rate HZ] [--clients M] [--duration S] [--warmup S]\n"
+    "  [--latency-ms MS] [--db URL | --no-db] [--service HOST:PORT]\n"
+    "  [--sim-port-base P] [--write-config FILE] [--replay-memory N]\n"
+    "  [--stream-queue N] [--threads T] [--setup-timeout S] [--work DIR]\n"
+    "  [--scene FILE] [--base-config FILE] [--gyrorts BIN] [--pg-script FILE]\n"
+    "  [--sample-interval S] [--json FILE] [--check] [-h|--help] [--version]\n"
     "Runs N simulated gyro RTSs at HZ each against `gyrorts serve` (started here with a private\n"
     "PostgreSQL unless --service/--db/--no-db), M WebSocket clients, and reports fixes/s,\n"
-    "latencies, drops, CPU and RSS as a table and as JSON (docs/performance.md).\n";
+    "latencies, drops, CPU and RSS as a table and as JSON (docs/performance.md).\n"
+    "Exit: 0 done, 1 the run failed (or --check found a drop), 2 bad usage.\n";
 
 namespace {
 
@@ -31,6 +36,32 @@ bool count(const std::string& text, std::size_t& out) {
   return ec == std::errc{} && end == text.data() + text.size();
 }
 
+constexpr std::array<cli::option, 23> known{{
+    {"--stations", "N"},
+    {"--rate", "HZ"},
+    {"--clients", "M"},
+    {"--duration", "S"},
+    {"--warmup", "S"},
+    {"--setup-timeout", "S"},
+    {"--sample-interval", "S"},
+    {"--latency-ms", "MS"},
+    {"--scene", "FILE"},
+    {"--base-config", "FILE"},
+    {"--gyrorts", "BIN"},
+    {"--pg-script", "FILE"},
+    {"--work", "DIR"},
+    {"--db", "URL"},
+    {"--service", "HOST:PORT"},
+    {"--sim-port-base", "P"},
+    {"--write-config", "FILE"},
+    {"--replay-memory", "N"},
+    {"--stream-queue", "N"},
+    {"--threads", "T"},
+    {"--json", "FILE"},
+    {"--no-db", ""},
+    {"--check", ""},
+}};
+
 }  // namespace
 
 std::variant<load_options, usage_error> parse_options(const std::vector<std::string>& args) {
@@ -40,8 +71,16 @@ std::variant<load_options, usage_error> parse_options(const std::vector<std::str
   o.gyrorts = GYRORTS_LOAD_GYRORTS;
   o.pg_script = GYRORTS_LOAD_SOURCE_DIR "/scripts/pg";
   o.work_dir = "/tmp/gyrorts-load-" + std::to_string(getpid());
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
+  cli::parsed_args parsed;
+  try {
+    parsed = cli::parse(args, known);
+  } catch (const cli::usage_error& e) {
+    return usage_error{e.what()};
+  }
+  o.help = parsed.help;
+  o.version = parsed.version;
+  if (o.help || o.version) return o;
+  for (const auto& [a, v] : parsed.values) {
     if (a == "--no-db") {
       o.no_db = true;
       continue;
@@ -50,9 +89,6 @@ std::variant<load_options, usage_error> parse_options(const std::vector<std::str
       o.check = true;
       continue;
     }
-    if (a == "--help" || a == "-h") return usage_error{""};
-    if (i + 1 >= args.size()) return usage_error{a + " needs a value"};
-    const std::string& v = args[++i];
     double d = 0;
     std::size_t n = 0;
     const auto positive = [&](double& field) -> bool {
@@ -110,14 +146,12 @@ std::variant<load_options, usage_error> parse_options(const std::vector<std::str
       o.threads = static_cast<int>(n);
     } else if (a == "--json") {
       o.json_out = v;
-    } else {
-      return usage_error{"unknown argument " + a};
     }
-    if (!ok) return usage_error{"bad value for " + a + ": " + v};
+    if (!ok) return usage_error{"option '" + a + "': bad value '" + v + "'"};
   }
-  if (o.db && o.no_db) return usage_error{"--db and --no-db exclude each other"};
+  if (o.db && o.no_db) return usage_error{"options '--db' and '--no-db' exclude each other"};
   if (o.sim_port_base != 0 && o.sim_port_base + o.stations > 65535)
-    return usage_error{"--sim-port-base + --stations exceeds 65535"};
+    return usage_error{"options '--sim-port-base' + '--stations' exceed port 65535"};
   return o;
 }
 

@@ -32,9 +32,12 @@ struct load_options {
   std::optional<std::size_t> stream_queue;
   int threads = 2;
   std::string json_out;
-  bool check = false;  // exit 1 on any drop, gap or closed client
+  bool check = false;    // exit 1 on any drop, gap or closed client
+  bool help = false;     // --help: print usage_text
+  bool version = false;  // --version
 };
 
+// Bad usage, in the shared parser's wording.
 struct usage_error {
   std::string message;
 };
