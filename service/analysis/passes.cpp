@@ -30,7 +30,8 @@ line_2d fit_line_tls(std::span<const geo::grid_point> points) {
     sne += dn * de;
   }
   if (snn + see == 0.0) throw std::invalid_argument("a line needs two distinct points");
-  // The principal axis of the scatter, measured from north towards east (as Eq. 24's phi).
+  // The principal axis of the scatter, measured from north towards east (as phi of docs/method.md,
+  // Eq. 24).
   double azimuth = 0.5 * std::atan2(2.0 * sne, snn - see);
   if (azimuth < 0.0) azimuth += std::numbers::pi;
   if (azimuth >= std::numbers::pi) azimuth -= std::numbers::pi;
@@ -199,7 +200,7 @@ nlohmann::json to_json(const shearer_pass& p, bool with_profile) {
       {"line",
        {{"northing", p.line.northing},
         {"easting", p.line.easting},
-        {"azimuth_rad", p.line.azimuth}}},
+        {"azimuth_deg", p.line.azimuth * 180.0 / std::numbers::pi}}},
       {"max_deviation", p.max_deviation},
       {"rms_deviation", p.rms_deviation},
   };

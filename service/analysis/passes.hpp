@@ -76,7 +76,7 @@ std::vector<shearer_pass> split_passes(std::span<const fix> track,
                                        const pass_options& options = {});
 
 // {"index","n","start","end","duration_s","direction","start_position":{northing,easting,height},
-//  "end_position","length","mean_speed","line":{"northing","easting","azimuth_rad"},
+//  "end_position","length","mean_speed","line":{"northing","easting","azimuth_deg"},
 //  "max_deviation","rms_deviation","profile":[{"chainage","offset","n"}]} (profile optional).
 nlohmann::json to_json(const shearer_pass& p, bool with_profile = true);
 

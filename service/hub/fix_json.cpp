@@ -181,9 +181,10 @@ nlohmann::json setup_to_json(const setup_record& setup) {
       {"northing", setup.northing},
       {"easting", setup.easting},
       {"height", setup.height},
-      {"omega", setup.omega},
-      {"convergence", setup.convergence},
-      {"gyro_constant", setup.gyro_constant},
+      // Angles at the edge: the orientation in degrees, the small ones in arcseconds.
+      {"omega_deg", setup.omega * 180.0 / std::numbers::pi},
+      {"convergence_arcsec", setup.convergence * arcsec_per_rad},
+      {"gyro_constant_arcsec", setup.gyro_constant * arcsec_per_rad},
       {"sigma",
        {{"northing", sigma_of(setup.covariance[0])},
         {"easting", sigma_of(setup.covariance[5])},

@@ -29,8 +29,9 @@ nlohmann::json fix_to_json(const fix& value);
 nlohmann::json event_to_json(const station_event& event);
 // The REST form of an event: the stream form plus "kind", "from" and "role".
 nlohmann::json event_record_to_json(const station_event& event);
-// {"id","station","t","northing","easting","height","omega","convergence","gyro_constant",
-//  "sigma":{"northing","easting","height","omega_arcsec"},"method","residuals","sigma0","quality"}
+// {"id","station","t","northing","easting","height","omega_deg","convergence_arcsec",
+//  "gyro_constant_arcsec","sigma":{"northing","easting","height","omega_arcsec"},"method",
+//  "residuals","sigma0","quality"}
 nlohmann::json setup_to_json(const setup_record& setup);
 
 }  // namespace gyrorts::service
