@@ -159,7 +159,7 @@ TEST(Crs, Eq1aDiffersFromExactConvergenceByTheThirdOrderTerm) {
         << p.lat << "," << p.lon;
     worst = std::max(worst, std::abs(rad_to_arcsec(diff)));
   }
-  // METHOD.md: "a few tenths of an arcsecond at the zone edge".
+  // docs/method.md, "Grid and convergence": up to about 0.5" at a zone's edge.
   EXPECT_GT(worst, 0.1);
   EXPECT_LT(worst, 1.0);
   RecordProperty("worst_eq1a_error_arcsec", std::to_string(worst));

@@ -22,7 +22,8 @@ TEST(Reductions, HorizontalDistanceAndPlainLevelling) {
 }
 
 TEST(Reductions, CurvatureAndRefractionIs07mmAt100m) {
-  // METHOD.md: (1 - k) d^2 / (2R) = 0.87 * 100^2 / (2 * 6371000) = 0.683 mm at 100 m.
+  // docs/method.md, "Reducing a sight": (1 - k) d^2 / (2R) = 0.87 * 100^2 / (2 * 6371000) = 0.683
+  // mm at 100 m.
   const reduction_params params;
   const double dh = height_difference(100.0, pi / 2.0, 0.0, 0.0, params);
   // 1e-13: s cos(pi/2) is 6e-15 m, not 0.
@@ -34,7 +35,8 @@ TEST(Reductions, CurvatureAndRefractionIs07mmAt100m) {
 }
 
 TEST(Reductions, GridDistanceScaleAndHeight) {
-  // 1.5 deg from the central meridian the point scale is about 1 + 2e-4 (METHOD.md)...
+  // 1.5 deg from the central meridian the point scale is about 1 + 2e-4 (docs/method.md, "Where the
+  // product goes beyond the paper")...
   const crs zone = crs::cgcs2000_zone(35.0, 121.5);
   const double k = zone.factors(35.0, 121.5).scale_factor;
   EXPECT_NEAR(k - 1.0, 2e-4, 0.5e-4);

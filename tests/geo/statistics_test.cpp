@@ -47,7 +47,7 @@ TEST(Statistics, Table4GyroErrorsFromTable3ToThePrintedDigits) {
     const std::string& printed = row.at("gyro_error_arcsec");
     EXPECT_DOUBLE_EQ(round_like(rad_to_arcsec(g), printed), std::stod(printed)) << row.at("target");
   }
-  // METHOD.md's worked example: 0.01757 m at 76.588 m is 47.3191".
+  // docs/method.md, "Accuracy statistics", worked example: 0.01757 m at 76.588 m is 47.3191".
   EXPECT_NEAR(rad_to_arcsec(gyro_error_estimate(0.01757, 76.588)), 47.3191, 0.00005);
 }
 

@@ -10,7 +10,7 @@
 namespace gyrorts::sim {
 namespace {
 
-// The service's forward chain (METHOD.md, Eq. 8) with geo's reduction functions.
+// The service's forward chain (docs/method.md, Eq. 8) with geo's reduction functions.
 geo::grid_point forward(const geo::grid_point& station, double omega, double instrument_height,
                         double reflector_height, const true_sight& s,
                         const geo::reduction_params& p) {
