@@ -119,8 +119,9 @@ TEST(MonteCarlo, Eq11MisstatesTheGyroTermByTheRotationAboutBs1) {
     const double product = sim.propagated[i].topLeftCorner<2, 2>().trace();
     const double simulated = sim.sample[i].topLeftCorner<2, 2>().trace();
     const double eq11 = eq11_horizontal_variance(g, sigma, t);
-    // docs/method.md, "The orientation error rotates the target about the control point": Eq. 11 has (d_a^2 + d_t^2) sigma^2 where the truth is |AT|^2 sigma^2. Here the
-    // station is between BS1 and the targets, |AT| > sqrt(d_a^2 + d_t^2): Eq. 11 is too small.
+    // docs/method.md, "The orientation error rotates the target about the control point": Eq. 11
+    // has (d_a^2 + d_t^2) sigma^2 where the truth is |AT|^2 sigma^2. Here the station is between
+    // BS1 and the targets, |AT| > sqrt(d_a^2 + d_t^2): Eq. 11 is too small.
     const double predicted_gap = (at * at - d_a * d_a - d_t * d_t) * sigma.gyro * sigma.gyro;
     ASSERT_GT(predicted_gap, 0.0);
     EXPECT_LT(eq11, product);
