@@ -142,6 +142,14 @@ TEST_F(Report, OneTargetEqualsAComputationFromFirstPrinciples) {
   ASSERT_EQ(r.exit, 0) << r.err;
   expect_matches(r.json(), expected_from_first_principles(a->positions, a->truth, a->control),
                  a->positions.size());
+  // One compact JSON document; --pretty indents the same document.
+  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1);
+  const auto pretty =
+      gyrorts({"--db", db->url(), "--target=an-t1", "--truth=" + point_arg(a->truth),
+               "--control-point", point_arg(a->control), "--pretty"});
+  ASSERT_EQ(pretty.exit, 0) << pretty.err;
+  EXPECT_GT(std::count(pretty.out.begin(), pretty.out.end(), '\n'), 10);
+  EXPECT_EQ(pretty.json(), r.json());
 }
 
 TEST_F(Report, TheTimeRangeSelectsTheFixes) {
@@ -281,7 +289,12 @@ TEST_F(Report, BadInputExitsTwoWithOneLine) {
     for (const auto& s : args) joined += s + " ";
     const auto r = gyrorts(args);
     EXPECT_EQ(r.exit, 2) << joined << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << joined << r.err;
+    // What is wrong on one line; after bad usage of the command line, the usage line.
+    const auto lines = std::count(r.err.begin(), r.err.end(), '\n');
+    EXPECT_TRUE(lines == 1 || lines == 2) << joined << r.err;
+    if (lines == 2) {
+      EXPECT_EQ(r.err.substr(r.err.find('\n') + 1, 22), "usage: gyrorts report ") << r.err;
+    }
     EXPECT_EQ(r.err.rfind("gyrorts report: ", 0), 0u) << r.err;
     EXPECT_TRUE(r.out.empty()) << joined;
   }

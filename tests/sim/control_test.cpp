@@ -145,6 +145,17 @@ TEST(Cli, ParsesOptions) {
   EXPECT_NE(error({"--scene", "s", "--listen", "127.0.0.1:1", "--seed", "-3"}), "");
   EXPECT_NE(error({"--scene", "s", "--listen", "127.0.0.1:1", "--bogus", "1"}), "");
   EXPECT_TRUE(std::get<cli_options>(parse_cli({"--help"})).help);
+  EXPECT_TRUE(std::get<cli_options>(parse_cli({"-h"})).help);
+  EXPECT_TRUE(std::get<cli_options>(parse_cli({"--version"})).version);
+  // The shared parser's wording, and --flag=value.
+  EXPECT_EQ(error({"--scene", "s", "--listen", "127.0.0.1:1", "--bogus", "1"}),
+            "unknown option '--bogus'");
+  EXPECT_EQ(error({"--scene"}), "option '--scene' needs a value (FILE)");
+  const auto joined = parse_cli({"--scene=s.json", "--listen=127.0.0.1:7201", "--seed=7"});
+  ASSERT_TRUE(std::holds_alternative<cli_options>(joined));
+  EXPECT_EQ(std::get<cli_options>(joined).scene, "s.json");
+  EXPECT_EQ(std::get<cli_options>(joined).listen.port, 7201);
+  EXPECT_EQ(std::get<cli_options>(joined).seed, 7u);
   EXPECT_TRUE(parse_host_port("[::1]:80"));
   EXPECT_TRUE(is_loopback("::1"));
   EXPECT_FALSE(is_loopback("192.168.1.1"));
