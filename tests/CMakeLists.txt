@@ -19,7 +19,7 @@ function(gyrorts_add_test name)
 endfunction()
 
 # One folder per area; each owns its CMakeLists.txt.
-foreach(sub repo geo drivers sim service store api integration e2e badinput analysis browser container)
+foreach(sub repo geo drivers sim service store api integration e2e badinput analysis browser container cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
