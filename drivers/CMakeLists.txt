@@ -1,9 +1,7 @@
 # drivers: the instrument interface, the GeoCOM codec and client, and the simulator executable.
 add_library(gyrorts_drivers STATIC instrument.cpp)
 target_include_directories(gyrorts_drivers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gyrorts_drivers PUBLIC gyrorts_geo Boost::boost Threads::Threads
-                                      PRIVATE gyrorts_warnings)
-target_compile_definitions(gyrorts_drivers PUBLIC BOOST_ASIO_NO_DEPRECATED)
+target_link_libraries(gyrorts_drivers PUBLIC gyrorts_geo gyrorts_boost PRIVATE gyrorts_warnings)
 
 # Each subfolder appends its sources to gyrorts_drivers (geocom), adds its own libraries (cli:
 # the shared command-line parser and the build's version) or its own executable (sim).

@@ -13,9 +13,14 @@ function(gyrorts_add_test name)
     GYRORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GYRORTS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     GYRORTS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # Integration tests take seconds each: ctest starts them first (COST), the quick ones fill in.
+  set(cost 1)
+  if(T_LABEL STREQUAL "integration")
+    set(cost 50)
+  endif()
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} COST ${cost})
 endfunction()
 
 # One folder per area; each owns its CMakeLists.txt.

@@ -12,5 +12,5 @@ add_dependencies(badinput_tests gyrorts gyrorts-sim)
 # scripts/bootstrap) for 45 s; a crash, a sanitizer report or a failed check fails the test.
 add_test(NAME badinput_geocom_libfuzzer COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 45)
 set_tests_properties(badinput_geocom_libfuzzer PROPERTIES
-  LABELS integration TIMEOUT 900
+  LABELS integration TIMEOUT 900 COST 100
   ENVIRONMENT "GYRORTS_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz-badinput")

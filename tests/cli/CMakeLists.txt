@@ -5,7 +5,7 @@ gyrorts_add_test(cli_option_tests LABEL unit
 
 gyrorts_add_test(cli_binary_tests LABEL unit
   SOURCES cli_binaries_test.cpp
-  LIBS Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
+  LIBS gyrorts_boost nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(cli_binary_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(cli_binary_tests PRIVATE
   GYRORTS_PATH="$<TARGET_FILE:gyrorts>"

@@ -19,4 +19,5 @@ endif()
 add_test(NAME container_test
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/container-test ${container_test_args})
 # Cold: debootstrap and three image builds before the tests (docs/deployment.md gives the times).
-set_tests_properties(container_test PROPERTIES LABELS container TIMEOUT 2700)
+# The longest test, mostly waiting on image builds: ctest starts it first so the rest run beside it.
+set_tests_properties(container_test PROPERTIES LABELS container TIMEOUT 2700 COST 1000)

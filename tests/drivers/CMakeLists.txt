@@ -13,4 +13,4 @@ gyrorts_add_test(geocom_command_tests LABEL unit
 # libclang-rt-14-dev come from scripts/bootstrap. A crash fails the test.
 add_test(NAME geocom_fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 20)
 set_tests_properties(geocom_fuzz_smoke PROPERTIES
-  LABELS unit TIMEOUT 600 ENVIRONMENT "GYRORTS_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz")
+  LABELS unit TIMEOUT 600 COST 100 ENVIRONMENT "GYRORTS_FUZZ_DIR=${PROJECT_BINARY_DIR}/fuzz")

@@ -7,7 +7,7 @@
 function(e2e_add_test name)
   cmake_parse_arguments(T "SERIAL" "TIMEOUT" "SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE PkgConfig::PQXX nlohmann_json::nlohmann_json Boost::boost
+  target_link_libraries(${name} PRIVATE PkgConfig::PQXX nlohmann_json::nlohmann_json gyrorts_boost
                                         Threads::Threads GTest::gtest GTest::gtest_main
                                         gyrorts_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -16,7 +16,7 @@ function(e2e_add_test name)
     GYRORTS_E2E_SERVE_BIN="$<TARGET_FILE:gyrorts>"
     GYRORTS_E2E_SIM_BIN="$<TARGET_FILE:gyrorts-sim>")
   add_dependencies(${name} gyrorts gyrorts-sim)
-  set(props LABELS integration TIMEOUT ${T_TIMEOUT})
+  set(props LABELS integration TIMEOUT ${T_TIMEOUT} COST 60)
   if(T_SERIAL)
     list(APPEND props RUN_SERIAL TRUE)
   endif()
