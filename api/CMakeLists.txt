@@ -21,5 +21,9 @@ add_library(gyrorts_api STATIC
   stream_connection.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
 )
+# The document is one raw string literal, longer than the 65 536 characters the standard asks every
+# compiler to support (GCC and Clang take any length).
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp PROPERTIES
+                            COMPILE_OPTIONS -Wno-overlength-strings)
 target_include_directories(gyrorts_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gyrorts_api PUBLIC gyrorts_service PRIVATE gyrorts_warnings)

@@ -15,7 +15,6 @@
 
 namespace gyrorts::geocom {
 namespace asio = boost::asio;
-using drivers::result;
 using std::chrono::steady_clock;
 
 geocom_instrument::geocom_instrument(asio::any_io_executor executor, config settings)

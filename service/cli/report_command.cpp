@@ -106,7 +106,9 @@ options parse_args(std::span<char* const> args) {
   o.help = parsed.help || parsed.version;
   if (o.help) return o;
   if (const char* env = std::getenv("GYRORTS_DB_URL"); env && *env) o.db = env;
-  for (const auto& [a, v] : parsed.values) {
+  for (const auto& value : parsed.values) {
+    const std::string& a = value.first;  // named, not bound: a lambda below captures it
+    const std::string& v = value.second;
     const auto time = [&](const std::string& text) {
       const auto t = service::parse_utc(text);
       if (!t) throw usage_error("option '" + a + "': not an ISO 8601 time: '" + text + "'");

@@ -121,11 +121,10 @@ class fix_writer {
   journal journal_;
   seq_ceiling ceiling_;
 
-  mutable std::mutex m_;  // queue_, stopping_, stopped_, submitted_max_
+  mutable std::mutex m_;  // queue_, stopping_, submitted_max_
   mutable std::condition_variable cv_;
   batch queue_;
   bool stopping_ = false;
-  bool stopped_ = false;
   bool writing_ = false;  // the thread holds a batch it has not yet committed or journaled
   std::unordered_map<std::string, std::int64_t> submitted_max_;
   bool unclean_start_ = false;  // the previous run did not stop(): max_seq() includes the ceiling

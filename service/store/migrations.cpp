@@ -116,7 +116,7 @@ migration_report apply_migrations(const std::string& db_url, const fs::path& dir
   }
   for (const auto& [version, rec] : recorded) {
     const bool known = std::any_of(files.begin(), files.end(),
-                                   [&](const auto& f) { return f.version == version; });
+                                   [&v = version](const auto& f) { return f.version == v; });
     if (!known) report.unknown.push_back(rec.first);
   }
 

@@ -2,13 +2,18 @@
 # Test names start with E2E (ctest -R E2E; the fault suite: -R E2EFault); those that need the
 # service as a direct child (SIGKILL, LD_PRELOAD of libfaketime) are named *Kill*.
 
-# e2e_add_test(NAME SOURCES ... [TIMEOUT s] [SERIAL]): like gyrorts_add_test, with the paths of the
-# two programs; SERIAL: alone (the test stops the shared PostgreSQL cluster).
+# The clients (HTTP, WebSocket, PostgreSQL), compiled once for every e2e program.
+add_library(e2e_support STATIC e2e_clients.cpp)
+target_link_libraries(e2e_support PUBLIC PkgConfig::PQXX nlohmann_json::nlohmann_json
+                                         Threads::Threads PRIVATE gyrorts_boost gyrorts_warnings)
+target_include_directories(e2e_support PUBLIC ${PROJECT_SOURCE_DIR})
+
+# e2e_add_test(NAME SOURCES ... [TIMEOUT s]): like gyrorts_add_test, with the paths of the two
+# programs.
 function(e2e_add_test name)
-  cmake_parse_arguments(T "SERIAL" "TIMEOUT" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE PkgConfig::PQXX nlohmann_json::nlohmann_json gyrorts_boost
-                                        Threads::Threads GTest::gtest GTest::gtest_main
+  target_link_libraries(${name} PRIVATE e2e_support GTest::gtest GTest::gtest_main
                                         gyrorts_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
@@ -17,9 +22,6 @@ function(e2e_add_test name)
     GYRORTS_E2E_SIM_BIN="$<TARGET_FILE:gyrorts-sim>")
   add_dependencies(${name} gyrorts gyrorts-sim)
   set(props LABELS integration TIMEOUT ${T_TIMEOUT} COST 60)
-  if(T_SERIAL)
-    list(APPEND props RUN_SERIAL TRUE)
-  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES ${props})
 endfunction()
 
@@ -34,4 +36,4 @@ e2e_add_test(e2e_clock_tests TIMEOUT 420 SOURCES clock_test.cpp)
 target_compile_definitions(e2e_clock_tests PRIVATE
   GYRORTS_E2E_TIMERFD_SHIM="$<TARGET_FILE:e2e_timerfd_passthrough>")
 add_dependencies(e2e_clock_tests e2e_timerfd_passthrough)
-e2e_add_test(e2e_outage_tests TIMEOUT 420 SERIAL SOURCES outage_test.cpp)
+e2e_add_test(e2e_outage_tests TIMEOUT 420 SOURCES outage_test.cpp)

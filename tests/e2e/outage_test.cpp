@@ -1,7 +1,7 @@
 // outage_test.cpp: PostgreSQL stopped for 30 s (GYRORTS_FAULT_LONG=1: 120 s) while gyrorts-sim
-// streams at 20 Hz through `gyrorts serve`, then started again (issue 8, issue 11 part 3). It stops
-// the shared test cluster with $GYRORTS_PG_SCRIPT stop|start $GYRORTS_PG_DIR, so ctest runs it
-// alone.
+// streams at 20 Hz through `gyrorts serve`, then started again. The test has a cluster of its own
+// ($GYRORTS_PG_SCRIPT start|stop|remove DIR: scripts/pg, or docker/pg-container against
+// containers), so the other tests go on beside it.
 #include "tests/e2e/e2e_harness.hpp"
 
 #include <cstdio>
@@ -11,10 +11,9 @@ namespace {
 
 using std::chrono::seconds;
 
-std::string pg(const std::string& verb) {
-  const auto script = env("GYRORTS_PG_SCRIPT"), dir = env("GYRORTS_PG_DIR");
-  if (script.empty() || dir.empty())
-    throw std::runtime_error("GYRORTS_PG_SCRIPT and GYRORTS_PG_DIR must be set (scripts/test)");
+std::string pg(const std::string& verb, const std::string& dir) {
+  const auto script = env("GYRORTS_PG_SCRIPT");
+  if (script.empty()) throw std::runtime_error("GYRORTS_PG_SCRIPT must be set (scripts/test)");
   const auto command = "bash '" + script + "' " + verb + " '" + dir + "' 2>/dev/null";
   FILE* p = popen(command.c_str(), "r");
   if (!p) throw std::runtime_error("cannot run " + command);
@@ -26,14 +25,19 @@ std::string pg(const std::string& verb) {
   return out;
 }
 
-// Starts the cluster again if a failed assertion left it stopped: later tests need it.
-struct restart_guard {
-  bool stopped = false;
-  ~restart_guard() {
+// The test's own cluster, in a folder beside the shared one; removed at the end, also when an
+// assertion failed.
+struct own_cluster {
+  std::string dir = env("GYRORTS_PG_DIR") + "-outage-" + std::to_string(getpid());
+  std::string url = pg("start", dir);
+  own_cluster() = default;
+  own_cluster(const own_cluster&) = delete;
+  own_cluster& operator=(const own_cluster&) = delete;
+  ~own_cluster() {
     try {
-      if (stopped) pg("start");
+      pg("remove", dir);
     } catch (const std::exception& e) {
-      std::printf("could not start PostgreSQL again: %s\n", e.what());
+      std::printf("could not remove the test's PostgreSQL cluster: %s\n", e.what());
     }
   }
 };
@@ -53,15 +57,16 @@ TEST(E2EFaultOutage, PostgresDownThirtySecondsAt20HzEverySeqOnce) {
   o.static_target = true;
   o.serve_env = {
       {"LSAN_OPTIONS", (lsan.empty() ? "" : lsan + ":") + "suppressions=" + suppressions.string()}};
+  ASSERT_FALSE(env("GYRORTS_PG_DIR").empty()) << "GYRORTS_PG_DIR must be set (scripts/test)";
+  own_cluster cluster;
+  o.url = cluster.url;
   single_site site(o);
   const auto port = site.serve->port;
   ASSERT_TRUE(site.flowing(40, seconds(150))) << "never started tracking";
   ASSERT_TRUE(stored_up_to(site.options.url, site.station,
                            site.fixes().back()["seq"].get<std::int64_t>(), seconds(20)));
 
-  restart_guard guard;
-  pg("stop");
-  guard.stopped = true;
+  pg("stop", cluster.dir);
   const auto down_at = std::chrono::steady_clock::now();
   const auto before = site.fixes().size();
   ASSERT_TRUE(
@@ -78,8 +83,7 @@ TEST(E2EFaultOutage, PostgresDownThirtySecondsAt20HzEverySeqOnce) {
   const auto journal = metric(port, "gyrorts_db_queue_depth");
   std::printf("queue depth + journal records at the end of the outage: %.0f\n", journal);
 
-  const auto url = pg("start");
-  guard.stopped = false;
+  const auto url = pg("start", cluster.dir);
   ASSERT_EQ(url, site.options.url) << "the cluster came back on another URL";
   const auto up_at = std::chrono::steady_clock::now();
   const auto seen = site.fixes().back()["seq"].get<std::int64_t>();

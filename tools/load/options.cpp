@@ -91,7 +91,7 @@ std::variant<load_options, usage_error> parse_options(const std::vector<std::str
     }
     double d = 0;
     std::size_t n = 0;
-    const auto positive = [&](double& field) -> bool {
+    const auto positive = [&v = v, &d](double& field) -> bool {
       if (!number(v, d) || !(d > 0)) return false;
       field = d;
       return true;

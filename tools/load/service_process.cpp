@@ -74,8 +74,8 @@ nlohmann::json service_config(const nlohmann::json& base, const config_options& 
                        {"host", "127.0.0.1"},
                        {"port", o.ports.at(k)},
                        {"latency_ms", static_cast<long>(std::lround(o.latency_ms))}};
-    s["control_points"] = {cp["id"]};
-    s["targets"] = {t["id"]};
+    s["control_points"] = nlohmann::json::array({cp["id"]});
+    s["targets"] = nlohmann::json::array({t["id"]});
     s["rate_hz"] = o.rate_hz;
     s["automatic"] = true;
     c["stations"].push_back(s);
