@@ -25,5 +25,5 @@ add_library(gyrorts_api STATIC
 # compiler to support (GCC and Clang take any length).
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp PROPERTIES
                             COMPILE_OPTIONS -Wno-overlength-strings)
-target_include_directories(gyrorts_api PUBLIC ${PROJECT_SOURCE_DIR})
+gyrorts_layer_headers(gyrorts_api api)
 target_link_libraries(gyrorts_api PUBLIC gyrorts_service PRIVATE gyrorts_warnings)

@@ -38,7 +38,9 @@ connection::connection(std::shared_ptr<server_state> state, std::uint64_t id,
 void connection::stop() {
   asio::post(stream_.get_executor(), [self = shared_from_this()] {
     self->stopping_ = true;
-    if (self->phase_ == phase::reading) self->stream_.socket().cancel();
+    // The socket may be closed already (a request timeout closes it): no exception out of here.
+    boost::system::error_code ignored;
+    if (self->phase_ == phase::reading) self->stream_.socket().cancel(ignored);
     if (self->sub_) self->sub_->cancel();
   });
 }

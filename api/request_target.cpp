@@ -21,6 +21,29 @@ int hex_value(char c) {
   return -1;
 }
 
+// Well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
+bool valid_utf8(std::string_view s) {
+  static constexpr std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned c = static_cast<unsigned char>(s[i]);
+    const std::size_t n = c < 0x80           ? 1
+                          : (c >> 5) == 0x6  ? 2
+                          : (c >> 4) == 0xE  ? 3
+                          : (c >> 3) == 0x1E ? 4
+                                             : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    std::uint32_t cp = n == 1 ? c : c & (0x7Fu >> n);
+    for (std::size_t k = 1; k < n; ++k) {
+      const unsigned cc = static_cast<unsigned char>(s[i + k]);
+      if ((cc & 0xC0u) != 0x80u) return false;
+      cp = (cp << 6) | (cc & 0x3Fu);
+    }
+    if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += n;
+  }
+  return true;
+}
+
 std::string quoted(std::string_view key) {
   return "query parameter '" + std::string(key) + "'";
 }
@@ -49,6 +72,9 @@ service::result<std::string> percent_decode(std::string_view text, bool plus_is_
       out.push_back(c);
     }
   }
+  // Ids and filters go on as text (to PostgreSQL, into JSON): a value that is not UTF-8 would
+  // fail there instead of here.
+  if (!valid_utf8(out)) return failure{errc::malformed, "the request target is not valid UTF-8"};
   return out;
 }
 

@@ -13,7 +13,8 @@
 
 namespace gyrorts::api {
 
-// Percent-decoding ('+' is a space in the query only); errc::malformed on a bad escape or a NUL.
+// Percent-decoding ('+' is a space in the query only); errc::malformed on a bad escape, a NUL or a
+// result that is not well-formed UTF-8.
 service::result<std::string> percent_decode(std::string_view text, bool plus_is_space);
 
 class query_params {

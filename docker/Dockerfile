@@ -3,7 +3,7 @@
 # Full build (compiles inside; context = the repository root):
 #   docker build -f docker/Dockerfile -t gyrorts .
 # Host binaries (no compiling; context = a directory laid out by docker/stage-payload):
-#   docker/stage-payload CTX . build/release/service/gyrorts build/release/drivers/sim/gyrorts-sim
+#   docker/stage-payload CTX . build/release/app/gyrorts build/release/drivers/sim/gyrorts-sim
 #   docker build -f docker/Dockerfile --build-arg BINARIES=prebuilt -t gyrorts CTX
 # scripts/container-test does either with podman and a local base image (--build-arg BASE=...).
 # Build with `--format docker` under podman: OCI images drop HEALTHCHECK.
@@ -34,7 +34,7 @@ COPY . /src
 RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DGYRORTS_WERROR=ON \
       -DGYRORTS_BUILD_TESTS=OFF -DGYRORTS_BUILD_BENCHMARKS=OFF ${CMAKE_ARGS} \
  && cmake --build /build --target gyrorts gyrorts-sim --parallel ${JOBS} \
- && /src/docker/stage-payload /out /src /build/service/gyrorts /build/drivers/sim/gyrorts-sim
+ && /src/docker/stage-payload /out /src /build/app/gyrorts /build/drivers/sim/gyrorts-sim
 
 FROM scratch AS prebuilt
 COPY . /out/

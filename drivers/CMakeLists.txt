@@ -1,6 +1,6 @@
 # drivers: the instrument interface, the GeoCOM codec and client, and the simulator executable.
 add_library(gyrorts_drivers STATIC instrument.cpp)
-target_include_directories(gyrorts_drivers PUBLIC ${PROJECT_SOURCE_DIR})
+gyrorts_layer_headers(gyrorts_drivers drivers)
 target_link_libraries(gyrorts_drivers PUBLIC gyrorts_geo gyrorts_boost PRIVATE gyrorts_warnings)
 
 # Each subfolder appends its sources to gyrorts_drivers (geocom), adds its own libraries (cli:

@@ -10,7 +10,7 @@ add_library(gyrorts_geo STATIC
   reductions.cpp
   statistics.cpp
 )
-target_include_directories(gyrorts_geo PUBLIC ${PROJECT_SOURCE_DIR})
+gyrorts_layer_headers(gyrorts_geo geo)
 target_link_libraries(gyrorts_geo
   PUBLIC Eigen3::Eigen
   PRIVATE gyrorts_warnings PkgConfig::PROJ)

@@ -207,6 +207,10 @@ double crs::zone_central_meridian_deg(double lon_deg) {
   return std::floor((lon_deg + 1.5) / 3.0) * 3.0;
 }
 
+crs crs::of_site(std::string_view definition, double lat_deg, double lon_deg) {
+  return definition.empty() ? cgcs2000_zone(lat_deg, lon_deg) : from_definition(definition);
+}
+
 crs crs::cgcs2000_zone(double lat_deg, double lon_deg) {
   check_lat_lon(lat_deg, lon_deg);
   const double cm = zone_central_meridian_deg(lon_deg);

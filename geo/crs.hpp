@@ -38,6 +38,9 @@ class crs {
   // meridian floor((lon + 1.5) / 3) * 3, k0 = 1, false easting 500 000 m (EPSG:4534..4554 where one
   // exists). Throws std::invalid_argument for a latitude outside [-90, 90] or a non-finite input.
   static crs cgcs2000_zone(double lat_deg, double lon_deg);
+  // A site's grid: its `definition` when one is given (from_definition), else the CGCS2000 zone
+  // of its (lat, lon). The one rule for every program (service, simulator, CLI).
+  static crs of_site(std::string_view definition, double lat_deg, double lon_deg);
   // Eq. 1b alone.
   static double zone_central_meridian_deg(double lon_deg);
 

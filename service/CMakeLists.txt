@@ -1,11 +1,8 @@
-# service: station state machine, automatic mode, node manager, fix hub, store, config, CLI, main.
-add_library(gyrorts_service STATIC
-  cli/geo_command.cpp
-  cli/geocom_command.cpp
-)
-target_include_directories(gyrorts_service PUBLIC ${PROJECT_SOURCE_DIR})
+# service: station state machine, automatic mode, node manager, fix hub, store, config, analysis.
+add_library(gyrorts_service STATIC)
+gyrorts_layer_headers(gyrorts_service service)
 target_link_libraries(gyrorts_service
-  PUBLIC gyrorts_geo gyrorts_drivers gyrorts_cli nlohmann_json::nlohmann_json PkgConfig::PQXX
+  PUBLIC gyrorts_geo gyrorts_drivers nlohmann_json::nlohmann_json PkgConfig::PQXX
   PRIVATE gyrorts_warnings)
 
 # Each subfolder appends its sources to gyrorts_service with target_sources().
@@ -14,15 +11,3 @@ foreach(sub station store config hub analysis)
     add_subdirectory(${sub})
   endif()
 endforeach()
-
-# The executable holds the command table and the commands that need the api (serve).
-add_executable(gyrorts
-  main.cpp
-  cli/commands.cpp
-  cli/serve_command.cpp
-  cli/version_command.cpp
-  ${PROJECT_SOURCE_DIR}/api/service_backend.cpp
-)
-target_compile_definitions(gyrorts PRIVATE
-  GYRORTS_DEFAULT_DASHBOARD_DIR="${PROJECT_SOURCE_DIR}/api/dashboard")
-target_link_libraries(gyrorts PRIVATE gyrorts_service gyrorts_api gyrorts_version gyrorts_warnings)

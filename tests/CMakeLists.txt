@@ -1,5 +1,8 @@
 # tests: GoogleTest suites discovered by ctest and labelled unit, integration, browser, container.
 
+# Tests and benchmarks see the whole repository (the libraries show only their own folder).
+include_directories(${PROJECT_SOURCE_DIR})
+
 # gyrorts_add_test(NAME LABEL label SOURCES ... [LIBS ...] [TIMEOUT seconds])
 function(gyrorts_add_test name)
   cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
@@ -24,7 +27,7 @@ function(gyrorts_add_test name)
 endfunction()
 
 # One folder per area; each owns its CMakeLists.txt.
-foreach(sub repo geo drivers sim service store api integration e2e badinput analysis browser container cli)
+foreach(sub support repo geo drivers sim service store api integration e2e badinput analysis browser container cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

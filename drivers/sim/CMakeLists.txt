@@ -17,7 +17,7 @@ add_library(gyrorts_sim STATIC
   control_server.cpp
   cli.cpp
 )
-target_include_directories(gyrorts_sim PUBLIC ${PROJECT_SOURCE_DIR})
+gyrorts_layer_headers(gyrorts_sim drivers)
 target_link_libraries(gyrorts_sim
   PUBLIC gyrorts_drivers gyrorts_geo gyrorts_cli nlohmann_json::nlohmann_json
   PRIVATE gyrorts_warnings)

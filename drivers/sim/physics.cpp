@@ -10,8 +10,7 @@ namespace gyrorts::sim {
 namespace {
 
 geo::crs make_crs(const site_params& site) {
-  if (site.crs.empty()) return geo::crs::cgcs2000_zone(site.lat_deg, site.lon_deg);
-  return geo::crs::from_definition(site.crs);
+  return geo::crs::of_site(site.crs, site.lat_deg, site.lon_deg);
 }
 
 }  // namespace

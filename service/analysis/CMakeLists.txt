@@ -6,5 +6,4 @@ target_sources(gyrorts_service PRIVATE
   report_plots.cpp
   report_tables.cpp
   svg_writer.cpp
-  ${PROJECT_SOURCE_DIR}/service/cli/report_command.cpp
 )

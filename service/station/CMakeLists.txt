@@ -1,6 +1,7 @@
 # service/station: the station state machine, the station runner and automatic mode, the node manager.
 target_sources(gyrorts_service PRIVATE
   state_machine.cpp
+  automatic_mode.cpp
   validation.cpp
   station.cpp
   station_setup_jobs.cpp

@@ -1,6 +1,8 @@
 // node_manager.cpp: creating, starting and stopping the stations; the shared catalogue.
 #include "service/station/node_manager.hpp"
 
+#include <algorithm>
+
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/asio/use_awaitable.hpp>
@@ -55,16 +57,45 @@ void node_manager::replace(std::shared_ptr<const catalogue> next) {
   for (const auto& s : stations_) s->replace_catalogue(next);
 }
 
-void node_manager::replace_control_points(std::vector<control_point_config> list) {
+namespace {
+
+// The first id a station uses that `list` lacks, as a refusal; none when every one is there.
+template <class Item, class Uses>
+result<void> every_used_id_in(const std::vector<station_config>& stations,
+                              const std::vector<Item>& list, Uses uses, const char* what) {
+  for (const auto& s : stations)
+    for (const auto& id : uses(s)) {
+      const bool present =
+          std::any_of(list.begin(), list.end(), [&](const Item& item) { return item.id == id; });
+      if (!present)
+        return failure(errc::invalid_value,
+                       std::string(what) + " \"" + id + "\" is used by station " + s.id);
+    }
+  return {};
+}
+
+}  // namespace
+
+result<void> node_manager::replace_control_points(std::vector<control_point_config> list) {
+  auto used = every_used_id_in(
+      config_.stations, list,
+      [](const station_config& s) -> const auto& { return s.control_points; }, "control point");
+  if (!used) return used;
   auto next = std::make_shared<catalogue>(*items());
   next->control_points = std::move(list);
   replace(std::move(next));
+  return {};
 }
 
-void node_manager::replace_targets(std::vector<target_config> list) {
+result<void> node_manager::replace_targets(std::vector<target_config> list) {
+  auto used = every_used_id_in(
+      config_.stations, list, [](const station_config& s) -> const auto& { return s.targets; },
+      "target");
+  if (!used) return used;
   auto next = std::make_shared<catalogue>(*items());
   next->targets = std::move(list);
   replace(std::move(next));
+  return {};
 }
 
 }  // namespace gyrorts::service

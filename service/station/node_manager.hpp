@@ -3,6 +3,7 @@
 #pragma once
 
 #include "service/config/config.hpp"
+#include "service/errors.hpp"
 #include "service/station/station.hpp"
 
 #include <boost/asio/any_io_executor.hpp>
@@ -46,9 +47,11 @@ class node_manager {
   std::shared_ptr<station> find(std::string_view id) const;
 
   std::shared_ptr<const catalogue> items() const;
-  // Replaces the catalogue for every station (validated by the caller).
-  void replace_control_points(std::vector<control_point_config> list);
-  void replace_targets(std::vector<target_config> list);
+  // Replaces the catalogue's list for every station. Each entry is valid (the caller parsed it);
+  // a list without an id that a station uses is refused (errc::invalid_value, naming the id and
+  // the station) and changes nothing.
+  result<void> replace_control_points(std::vector<control_point_config> list);
+  result<void> replace_targets(std::vector<target_config> list);
 
  private:
   void replace(std::shared_ptr<const catalogue> next);

@@ -1,6 +1,7 @@
 // state_machine.cpp: the transition table and the names of states and events.
 #include "service/station/state_machine.hpp"
 
+#include <algorithm>
 #include <array>
 
 namespace gyrorts::service {
@@ -36,6 +37,18 @@ constexpr std::array<std::string_view, station_event_count> event_names{
     "not_found",       "registered",    "sight_registered",
     "register_failed", "lost",          "gave_up",
 };
+
+// The counts end at the last enumerator, and every one has a name (an array initialised with fewer
+// names than its size would pad with empty ones).
+static_assert(static_cast<std::size_t>(s::alert) + 1 == station_state_count,
+              "station_state_count must follow the last station_state");
+static_assert(static_cast<std::size_t>(e::gave_up) + 1 == station_event_count,
+              "station_event_count must follow the last station_event_kind");
+constexpr bool all_named(const auto& names) {
+  return std::none_of(names.begin(), names.end(), [](std::string_view n) { return n.empty(); });
+}
+static_assert(all_named(state_names), "a station_state without a name");
+static_assert(all_named(event_names), "a station_event_kind without a name");
 
 // Rows common to several states are spelled out: the table is the one place to read.
 constexpr std::array table{

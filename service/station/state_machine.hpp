@@ -55,8 +55,9 @@ enum class station_event_kind : std::uint8_t {
   gave_up,  // re-acquisition or repeated control point failures exhausted: alert
 };
 
+// The numbers of states and events (state_machine.cpp checks them against the last enumerator).
 inline constexpr std::size_t station_state_count = 14;
-inline constexpr std::size_t station_event_count = 26;
+inline constexpr std::size_t station_event_count = 24;
 
 std::string_view to_string(station_state state);
 std::string_view to_string(station_event_kind event);

@@ -3,6 +3,7 @@
 
 #include "drivers/geocom/errc.hpp"
 #include "geo/angles.hpp"
+#include "service/station/automatic_mode.hpp"
 
 #include <boost/asio/bind_executor.hpp>
 #include <boost/asio/co_spawn.hpp>
@@ -32,10 +33,7 @@ const target_config* catalogue::target(std::string_view id) const {
 }
 
 site_model site_model::make(const site_config& site, const station_config& station) {
-  site_model m{site.crs.empty() ? geo::crs::cgcs2000_zone(site.lat_deg, site.lon_deg)
-                                : geo::crs::from_definition(site.crs),
-               {},
-               0.0};
+  site_model m{geo::crs::of_site(site.crs, site.lat_deg, site.lon_deg), {}, 0.0};
   const auto at = m.grid.inverse(station.approx_northing, station.approx_easting);
   const auto factors = m.grid.factors(at.lat_deg, at.lon_deg);
   m.reduction.refraction_k = site.refraction_k;
@@ -298,46 +296,19 @@ void station::fail_job(std::uint64_t generation, const boost::system::error_code
 void station::decide() {
   if (!automatic_ || !running_) return;
   const auto g = generation_;
-  std::chrono::milliseconds delay{0};
-  std::optional<station_event_kind> next;
-  switch (state_) {
-    case station_state::idle:
-      next = station_event_kind::level;
-      delay = std::chrono::milliseconds(1000 * std::min(setup_failures_, 30));
-      break;
-    case station_state::ready_for_control_point:
-      if (control_point_failures_ >= config_.max_control_point_failures) {
-        next = station_event_kind::gave_up;
-      } else if (config_.setup_method == "free_station" &&
-                 next_control_point_ >= config_.control_points.size() && !sights_.empty()) {
-        next = station_event_kind::register_setup;
-      } else {
-        next = station_event_kind::search_control_point;
-        delay = std::chrono::milliseconds(500 * std::min(control_point_failures_, 8));
-      }
-      break;
-    case station_state::control_point_found:
-    case station_state::target_found:
-      next = (found_verdict_ && found_verdict_->valid) ? station_event_kind::accept
-                                                       : station_event_kind::refuse;
-      break;
-    case station_state::set_up:
-      if (config_.targets.empty() && !requested_target_) return;
-      next = station_event_kind::search_target;
-      delay = std::chrono::milliseconds(std::min(250 << std::min(target_failures_, 7), 30000));
-      if (target_failures_ == 0) delay = std::chrono::milliseconds(0);
-      break;
-    case station_state::target_lost:
-      next = station_event_kind::search_target;
-      delay = std::chrono::milliseconds(std::min(1000 << std::min(target_failures_, 5), 10000));
-      break;
-    case station_state::alert:
-      next = station_event_kind::reset;
-      delay = std::chrono::seconds(60);
-      break;
-    default:
-      return;
-  }
+  automatic_inputs in;
+  in.state = state_;
+  in.setup_failures = setup_failures_;
+  in.control_point_failures = control_point_failures_;
+  in.max_control_point_failures = config_.max_control_point_failures;
+  in.free_station = config_.setup_method == "free_station";
+  in.every_control_point_tried = next_control_point_ >= config_.control_points.size();
+  in.has_sights = !sights_.empty();
+  in.found_is_valid = found_verdict_ && found_verdict_->valid;
+  in.has_target = !config_.targets.empty() || requested_target_.has_value();
+  in.target_failures = target_failures_;
+  const auto step = automatic_choice(in);
+  if (!step) return;
   spawn([](std::shared_ptr<station> self, std::uint64_t generation, station_event_kind event,
            std::chrono::milliseconds wait) -> awaitable {
     if (wait.count() > 0) co_await self->wait_for(wait);
@@ -349,7 +320,7 @@ void station::decide() {
     }
     auto applied = self->apply_instruction(event, std::nullopt, "auto", "");
     if (!applied) self->publish_fault("automatic mode: " + applied.error().message);
-  }(shared_from_this(), g, *next, delay));
+  }(shared_from_this(), g, step->instruction, step->delay));
 }
 
 asio::awaitable<void> station::wait_for(std::chrono::steady_clock::duration d) {

@@ -9,5 +9,4 @@ target_sources(gyrorts_service PRIVATE
   queries.cpp
   seq_ceiling.cpp
   site.cpp
-  ${PROJECT_SOURCE_DIR}/service/cli/migrate_command.cpp
 )

@@ -74,10 +74,10 @@ journal::journal(fs::path dir, std::uint64_t max_segment_bytes)
     : dir_(std::move(dir)), max_segment_bytes_(max_segment_bytes) {
   fs::create_directories(dir_);
   const fs::path lock = dir_ / "lock";
-  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) throw_errno("open " + lock.string());
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(lock_fd_);
+  // Owned from here: a throw below (the lock held elsewhere, an unreadable segment) closes it.
+  lock_fd_.reset(::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644));
+  if (!lock_fd_) throw_errno("open " + lock.string());
+  if (::flock(lock_fd_.get(), LOCK_EX | LOCK_NB) != 0) {
     throw std::runtime_error("journal directory " + dir_.string() +
                              " is in use by another process (lock held on " + lock.string() + ")");
   }
@@ -98,9 +98,6 @@ journal::~journal() {
     sync();
   } catch (...) {  // a destructor must not throw; the data was written, only not fsynced
   }
-  if (active_fd_ >= 0) ::close(active_fd_);
-  for (const int fd : pending_close_) ::close(fd);
-  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 fs::path journal::segment_path(std::uint64_t number) const {
@@ -128,40 +125,37 @@ void journal::note_entry_locked(const journal_entry& entry) {
 void journal::open_active_locked() {
   const std::uint64_t number = next_number_++;
   const fs::path p = segment_path(number);
-  const int fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) throw_errno("create " + p.string());
+  unique_fd fd(::open(p.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644));
+  if (!fd) throw_errno("create " + p.string());
   const std::string header = journal_header();
-  if (::write(fd, header.data(), header.size()) != static_cast<ssize_t>(header.size())) {
+  if (::write(fd.get(), header.data(), header.size()) != static_cast<ssize_t>(header.size())) {
     const int err = errno;
-    ::close(fd);
     ::unlink(p.c_str());
     throw std::system_error(err, std::generic_category(), "write " + p.string());
   }
-  active_fd_ = fd;
+  active_fd_ = std::move(fd);
   active_number_ = number;
   segments_[number] = segment_info{header.size(), 0};
   dir_dirty_ = true;
 }
 
 void journal::close_active_locked() {
-  if (active_fd_ < 0) return;
-  pending_close_.push_back(active_fd_);  // sync() fsyncs and closes it
-  active_fd_ = -1;
+  if (!active_fd_) return;
+  pending_close_.push_back(std::move(active_fd_));  // sync() fsyncs and closes it
 }
 
 void journal::write_locked(const std::string& bytes, std::uint64_t records) {
-  if (active_fd_ >= 0 && segments_[active_number_].bytes >= max_segment_bytes_)
-    close_active_locked();
-  if (active_fd_ < 0) open_active_locked();
+  if (active_fd_ && segments_[active_number_].bytes >= max_segment_bytes_) close_active_locked();
+  if (!active_fd_) open_active_locked();
   segment_info& seg = segments_[active_number_];
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t n = ::write(active_fd_, bytes.data() + done, bytes.size() - done);
+    const ssize_t n = ::write(active_fd_.get(), bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       const int err = n < 0 ? errno : ENOSPC;
       // Roll the partial record back so that later appends do not follow a torn one.
-      if (::ftruncate(active_fd_, static_cast<off_t>(seg.bytes)) != 0) close_active_locked();
+      if (::ftruncate(active_fd_.get(), static_cast<off_t>(seg.bytes)) != 0) close_active_locked();
       throw std::system_error(err, std::generic_category(),
                               "append to " + segment_path(active_number_).string());
     }
@@ -202,8 +196,8 @@ void journal::sync() {
   bool dir_changed = false;
   {
     const std::lock_guard lk(m_);
-    fds = pending_close_;
-    if (active_fd_ >= 0) fds.push_back(active_fd_);
+    for (const auto& fd : pending_close_) fds.push_back(fd.get());
+    if (active_fd_) fds.push_back(active_fd_.get());
     covered = appended_;
     dir_changed = dir_dirty_;
     dir_dirty_ = false;
@@ -212,10 +206,9 @@ void journal::sync() {
     if (::fsync(fd) != 0) throw_errno("fsync journal segment in " + dir_.string());
   if (dir_changed) fsync_dir(dir_);
   const std::lock_guard lk(m_);
-  std::erase_if(pending_close_, [&](int fd) {
-    if (std::find(fds.begin(), fds.end(), fd) == fds.end()) return false;
-    ::close(fd);
-    return true;
+  // The fsynced ones close as they leave the list.
+  std::erase_if(pending_close_, [&](const unique_fd& fd) {
+    return std::find(fds.begin(), fds.end(), fd.get()) != fds.end();
   });
   synced_ = std::max(synced_, covered);
 }
@@ -241,7 +234,7 @@ void journal::remove(const fs::path& segment) {
   if (!n) throw std::invalid_argument("not a journal segment: " + segment.string());
   {
     const std::lock_guard lk(m_);
-    if (*n == active_number_ && active_fd_ >= 0)
+    if (*n == active_number_ && active_fd_)
       throw std::logic_error("cannot cut the active journal segment " + segment.string());
   }
   if (::unlink(segment.c_str()) != 0 && errno != ENOENT) throw_errno("unlink " + segment.string());

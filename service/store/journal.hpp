@@ -2,6 +2,8 @@
 // (deleted) segment by segment only after their records are committed to PostgreSQL.
 #pragma once
 
+#include "service/store/unique_fd.hpp"
+
 #include "service/store/journal_codec.hpp"
 
 #include <cstdint>
@@ -83,10 +85,10 @@ class journal {
 
   std::filesystem::path dir_;
   std::uint64_t max_segment_bytes_;
-  int lock_fd_ = -1;
+  unique_fd lock_fd_;
   mutable std::mutex m_;
-  int active_fd_ = -1;
-  std::vector<int> pending_close_;  // closed for appends, fsync and close at the next sync()
+  unique_fd active_fd_;
+  std::vector<unique_fd> pending_close_;  // closed for appends, fsync and close at the next sync()
   std::uint64_t active_number_ = 0;
   std::uint64_t next_number_ = 1;
   bool dir_dirty_ = false;

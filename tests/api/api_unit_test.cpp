@@ -38,6 +38,23 @@ TEST(request_target, refuses_bad_escapes_and_non_paths) {
   }
 }
 
+// RFC 3629: what is not well-formed UTF-8 after decoding is refused, in the path and the query.
+TEST(request_target, refuses_what_is_not_utf8) {
+  for (const char* bad : {"/a?station=%FF", "/stations/%C0%AF", "/a?s=%ED%A0%80",
+                          "/a?s=%F4%90%80%80", "/a?s=%E2%82", "/a?s=%80", "/a?s=\xC3"}) {
+    const auto t = parse_request_target(bad);
+    ASSERT_FALSE(t.has_value()) << bad;
+    EXPECT_EQ(t.error().code, make_error_code(errc::malformed)) << bad;
+    EXPECT_NE(t.error().message.find("UTF-8"), std::string::npos) << t.error().message;
+  }
+  // Two, three and four bytes (é, €, U+1F600), percent-encoded and raw.
+  const auto t = parse_request_target("/stations/%C3%A9?s=%E2%82%AC&u=%F0%9F%98%80&r=\xC3\xA9");
+  ASSERT_TRUE(t.has_value()) << t.error().message;
+  EXPECT_EQ(t->query.get("s").value_or(""), "\xE2\x82\xAC");
+  EXPECT_EQ(t->query.get("u").value_or(""), "\xF0\x9F\x98\x80");
+  EXPECT_EQ(t->query.get("r").value_or(""), "\xC3\xA9");
+}
+
 TEST(query_params, typed_values_distinguish_wrong_type_from_bad_value) {
   const query_params q({{"n", "12"},
                         {"neg", "-3"},

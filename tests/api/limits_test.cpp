@@ -34,7 +34,8 @@ bool closed_by_server(tcp::socket& socket, std::chrono::milliseconds limit) {
   io.restart();
   io.run_for(limit);
   if (!closed) {
-    socket.cancel();
+    boost::system::error_code ignored;
+    socket.cancel(ignored);
     io.restart();
     io.run();
   }

@@ -193,7 +193,8 @@ std::optional<nlohmann::json> ws_client::read(std::chrono::milliseconds timeout)
   io_.run_for(timeout);
   if (!result) {
     // Timed out: cancel the read and let it finish.
-    beast::get_lowest_layer(ws_).socket().cancel();
+    beast::error_code ignored;
+    beast::get_lowest_layer(ws_).socket().cancel(ignored);
     io_.restart();
     io_.run();
     open_ = false;

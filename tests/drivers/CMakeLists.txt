@@ -6,7 +6,7 @@ gyrorts_add_test(geocom_tests LABEL unit
 
 # The field tool's source is compiled in directly, so the test needs only the drivers.
 gyrorts_add_test(geocom_command_tests LABEL unit
-  SOURCES geocom_command_test.cpp ${PROJECT_SOURCE_DIR}/service/cli/geocom_command.cpp
+  SOURCES geocom_command_test.cpp ${PROJECT_SOURCE_DIR}/app/cli/geocom_command.cpp
   LIBS gyrorts_drivers gyrorts_cli nlohmann_json::nlohmann_json)
 
 # The libFuzzer target (framer + reply parser) built with clang and run for 20 s; clang and

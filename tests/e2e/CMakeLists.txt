@@ -2,9 +2,9 @@
 # Test names start with E2E (ctest -R E2E; the fault suite: -R E2EFault); those that need the
 # service as a direct child (SIGKILL, LD_PRELOAD of libfaketime) are named *Kill*.
 
-# The clients (HTTP, WebSocket, PostgreSQL), compiled once for every e2e program.
+# The clients (WebSocket, PostgreSQL; HTTP from tests/support), compiled once for every e2e program.
 add_library(e2e_support STATIC e2e_clients.cpp)
-target_link_libraries(e2e_support PUBLIC PkgConfig::PQXX nlohmann_json::nlohmann_json
+target_link_libraries(e2e_support PUBLIC gyrorts_test_http PkgConfig::PQXX nlohmann_json::nlohmann_json
                                          Threads::Threads PRIVATE gyrorts_boost gyrorts_warnings)
 target_include_directories(e2e_support PUBLIC ${PROJECT_SOURCE_DIR})
 

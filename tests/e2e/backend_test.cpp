@@ -1,4 +1,4 @@
-// backend_test.cpp: the real backend (api/service_backend.cpp) over a running `gyrorts serve` with
+// backend_test.cpp: the real backend (app/service_backend.cpp) over a running `gyrorts serve` with
 // gyrorts-sim and PostgreSQL: REST, auth, commands, set-ups, events, tracks, analysis, replay.
 #include "tests/e2e/e2e_harness.hpp"
 

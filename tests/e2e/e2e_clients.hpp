@@ -3,6 +3,8 @@
 // e2e_clients.cpp, so that each test file does not instantiate Beast and libpqxx again.
 #pragma once
 
+#include "tests/support/http_client.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -16,30 +18,10 @@ namespace gyrorts::e2e {
 
 using json = nlohmann::json;
 
-struct reply {
-  int status = 0;  // 0: no answer (refused, timed out)
-  std::string body;
-  json doc() const { return json::parse(body, nullptr, false); }
-  std::string error_code() const {
-    const auto j = doc();
-    return j.is_object() && j.contains("error") ? j["error"].value("code", "") : "";
-  }
-};
-
-// One request on a fresh connection, bounded by `timeout`. `token` empty: no Authorization.
-// `method` is the HTTP method's name ("GET", "POST", "PUT").
-reply http_call(std::uint16_t port, const std::string& method, const std::string& target,
-                const std::string& token = {}, const std::string& body = {},
-                std::chrono::seconds timeout = std::chrono::seconds(15));
-
-inline reply http_get(std::uint16_t port, const std::string& target,
-                      const std::string& token = {}) {
-  return http_call(port, "GET", target, token);
-}
-inline reply http_post(std::uint16_t port, const std::string& target, const std::string& body,
-                       const std::string& token = {}) {
-  return http_call(port, "POST", target, token, body);
-}
+using reply = testing::http_reply;
+using testing::http_call;
+using testing::http_get;
+using testing::http_post;
 
 // A WebSocket client reading every message into memory on its own thread. `paused`: it upgrades
 // and then does not read until resume() (a slow client; use a small `receive_buffer`).

@@ -31,5 +31,5 @@ target_compile_options(geo_allocation_tests PRIVATE
 
 # The `gyrorts geo` command, compiled in directly so the test needs only the geo library.
 gyrorts_add_test(geo_command_tests LABEL unit
-  SOURCES geo_command_test.cpp ${PROJECT_SOURCE_DIR}/service/cli/geo_command.cpp
+  SOURCES geo_command_test.cpp ${PROJECT_SOURCE_DIR}/app/cli/geo_command.cpp
   LIBS gyrorts_geo gyrorts_cli nlohmann_json::nlohmann_json)

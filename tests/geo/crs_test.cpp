@@ -109,6 +109,15 @@ TEST(Crs, ZoneCrsCarriesItsEpsgCode) {
   EXPECT_NEAR(west.forward(40.0, 72.0).easting, 500000.0, 1e-6);
 }
 
+// A site with a definition takes it; without, its CGCS2000 zone (Eq. 1b: 117.37 E -> CM 117 E,
+// EPSG:4548; 118.6 E -> CM 120 E, EPSG:4549).
+TEST(Crs, ASiteIsItsDefinitionElseItsZone) {
+  EXPECT_EQ(crs::of_site("", 34.5, 117.37).epsg(), 4548);
+  EXPECT_EQ(crs::of_site("", 34.5, 118.6).epsg(), 4549);
+  EXPECT_EQ(crs::of_site("EPSG:4549", 34.5, 117.37).epsg(), 4549);
+  EXPECT_THROW(crs::of_site("EPSG:0", 34.5, 117.37), std::invalid_argument);
+}
+
 TEST(Crs, ProjStringEqualsEpsgDefinition) {
   const crs by_code = crs::from_definition("EPSG:4549");
   const crs by_string =

@@ -1,7 +1,7 @@
 // geo_command_test.cpp: `gyrorts geo ...` (the command function, with stdout and stderr captured).
+#include "app/cli/command.hpp"
 #include "geo/angles.hpp"
 #include "geo/crs.hpp"
-#include "service/cli/command.hpp"
 
 #include <gtest/gtest.h>
 

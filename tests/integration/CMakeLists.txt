@@ -1,7 +1,7 @@
 # tests/integration: the service's stations against gyrorts-sim over TCP.
 gyrorts_add_test(service_integration_tests LABEL integration TIMEOUT 600
   SOURCES paper_scene_test.cpp instruction_table_test.cpp demo_scene_test.cpp
-  LIBS gyrorts_service)
+  LIBS gyrorts_service gyrorts_test_http)
 target_compile_definitions(service_integration_tests PRIVATE
   GYRORTS_SIM_PATH="$<TARGET_FILE:gyrorts-sim>")
 add_dependencies(service_integration_tests gyrorts-sim)

@@ -1,7 +1,7 @@
 // demo_scene_test.cpp: the demo face end to end (occlusion, support advance, dropped link, reboot).
-#include "http_client.hpp"
 #include "service/hub/fix_json.hpp"
 #include "sim_harness.hpp"
+#include "tests/support/http_client.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,5 @@
 # tests/service: unit tests of the station state machine and the configuration.
 gyrorts_add_test(service_unit_tests LABEL unit
-  SOURCES state_machine_test.cpp config_test.cpp poll_grid_test.cpp
+  SOURCES state_machine_test.cpp config_test.cpp poll_grid_test.cpp node_manager_test.cpp
+          automatic_mode_test.cpp
   LIBS gyrorts_service)

@@ -29,6 +29,13 @@ TEST(StateMachine, NamesRoundTrip) {
     EXPECT_EQ(parse_state(to_string(s)), s);
     EXPECT_TRUE(names.insert(to_string(s)).second) << to_string(s);
   }
+  // Every event counted has a name of its own (a count beyond the last enumerator would show as
+  // empty names).
+  std::set<std::string_view> event_names;
+  for (auto e : all_events()) {
+    EXPECT_FALSE(to_string(e).empty()) << "event " << static_cast<int>(e) << " has no name";
+    EXPECT_TRUE(event_names.insert(to_string(e)).second) << to_string(e);
+  }
   EXPECT_FALSE(parse_state("flying").has_value());
   EXPECT_EQ(parse_instruction("register"), station_event_kind::register_setup);
   EXPECT_EQ(parse_instruction("search_target"), station_event_kind::search_target);

@@ -2,11 +2,8 @@
 // talks to its control endpoint over HTTP.
 #pragma once
 
-#include <boost/asio/connect.hpp>
-#include <boost/asio/io_context.hpp>
-#include <boost/asio/ip/tcp.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
+#include "tests/support/http_client.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <poll.h>
@@ -118,28 +115,12 @@ struct http_result {
   nlohmann::json body;
 };
 
-// One HTTP/1.1 request to 127.0.0.1:port (blocking).
+// One HTTP/1.1 request to 127.0.0.1:port (blocking); the body parsed as JSON (discarded when it
+// is not).
 inline http_result http(std::uint16_t port, const std::string& method, const std::string& target,
                         const std::string& body = "") {
-  namespace beast = boost::beast;
-  namespace http = beast::http;
-  boost::asio::io_context io;
-  beast::tcp_stream stream(io);
-  stream.connect(boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port));
-  http::request<http::string_body> request{method == "POST" ? http::verb::post : http::verb::get,
-                                           target, 11};
-  request.set(http::field::host, "127.0.0.1");
-  request.set(http::field::content_type, "application/json");
-  request.body() = body;
-  request.prepare_payload();
-  http::write(stream, request);
-  beast::flat_buffer buffer;
-  http::response<http::string_body> response;
-  http::read(stream, buffer, response);
-  boost::system::error_code ignored;
-  stream.socket().shutdown(boost::asio::ip::tcp::socket::shutdown_both, ignored);
-  return {static_cast<int>(response.result_int()),
-          nlohmann::json::parse(response.body(), nullptr, false)};
+  const auto r = testing::http_call(port, method, target, {}, body);
+  return {r.status, nlohmann::json::parse(r.body, nullptr, false)};
 }
 
 inline std::vector<nlohmann::json> read_json_lines(const std::string& path) {

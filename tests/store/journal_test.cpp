@@ -207,6 +207,27 @@ TEST(Journal, SecondUserOfTheDirectoryIsRefused) {
   EXPECT_THROW(journal(dir.path()), std::runtime_error);
 }
 
+// The open descriptors of this process.
+std::size_t open_fds() {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+
+// A directory the journal cannot read (here a segment that is a symbolic link to itself) is
+// refused, and the refusal closes what it opened: the lock is free again once the segment is
+// gone, and no descriptor is left behind.
+TEST(Journal, ARefusedDirectoryClosesEverythingItOpened) {
+  temp_dir dir;
+  const auto loop = dir.path() / "segment-0000000000000001.jnl";
+  fs::create_symlink(loop, loop);
+  const auto before = open_fds();
+  EXPECT_THROW(journal(dir.path()), std::exception);
+  EXPECT_EQ(open_fds(), before);
+  fs::remove(loop);
+  EXPECT_NO_THROW(journal(dir.path())) << "the failed open kept the directory's lock";
+}
+
 TEST(Journal, MaxSeqPerStationSurvivesReopen) {
   temp_dir dir;
   {

@@ -8,7 +8,7 @@ add_executable(gyrorts-load
   service_process.cpp
   report.cpp
 )
-target_include_directories(gyrorts-load PRIVATE ${PROJECT_SOURCE_DIR})
+gyrorts_layer_headers(gyrorts-load tools)
 target_link_libraries(gyrorts-load PRIVATE gyrorts_sim gyrorts_cli gyrorts_version PkgConfig::PQXX Threads::Threads
                                            gyrorts_warnings)
 target_compile_definitions(gyrorts-load PRIVATE

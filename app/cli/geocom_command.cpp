@@ -1,9 +1,9 @@
 // geocom_command.cpp: `gyrorts geocom`, the field tool: one GeoCOM request, its reply as JSON.
+#include "app/cli/command.hpp"
 #include "drivers/cli/options.hpp"
 #include "drivers/geocom/client.hpp"
 #include "drivers/geocom/rpc.hpp"
 #include "drivers/geocom/typed_reply.hpp"
-#include "service/cli/command.hpp"
 
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/io_context.hpp>

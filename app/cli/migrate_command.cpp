@@ -1,6 +1,6 @@
 // migrate_command.cpp: `gyrorts migrate --db URL [--migrations DIR]`: applies pending migrations.
+#include "app/cli/command.hpp"
 #include "drivers/cli/options.hpp"
-#include "service/cli/command.hpp"
 #include "service/store/migrations.hpp"
 #include "service/store/pg_util.hpp"
 

@@ -1,7 +1,7 @@
 // main.cpp: the `gyrorts` executable: dispatches to the subcommand named by the first argument.
+#include "app/cli/command.hpp"
 #include "drivers/cli/options.hpp"
 #include "drivers/cli/version.hpp"
-#include "service/cli/command.hpp"
 
 #include <algorithm>
 #include <iostream>

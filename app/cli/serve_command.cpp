@@ -1,9 +1,9 @@
 // serve_command.cpp: `gyrorts serve`: config, migrations, store, stations, API, graceful shutdown.
 #include "api/server.hpp"
-#include "api/service_backend.hpp"
+#include "app/cli/command.hpp"
+#include "app/service_backend.hpp"
 #include "drivers/cli/options.hpp"
 #include "geo/crs.hpp"
-#include "service/cli/command.hpp"
 #include "service/config/config.hpp"
 #include "service/hub/fix_hub.hpp"
 #include "service/station/instrument_factory.hpp"
@@ -219,9 +219,7 @@ int serve_command(std::span<char* const> args) {
     return 0;
   }
 
-  const auto grid = config.site.crs.empty()
-                        ? geo::crs::cgcs2000_zone(config.site.lat_deg, config.site.lon_deg)
-                        : geo::crs::from_definition(config.site.crs);
+  const auto grid = geo::crs::of_site(config.site.crs, config.site.lat_deg, config.site.lon_deg);
   if (!config.database.url.empty()) {
     try {
       const auto dir = service::store::locate_migrations_dir(options.migrations);
@@ -291,7 +289,7 @@ int serve_command(std::span<char* const> args) {
       },
       sinks);
 
-  api::store_queries sq;
+  app::store_queries sq;
   sq.database_up = [&] {
     return writer.stats().db_up;
   };
@@ -317,7 +315,7 @@ int serve_command(std::span<char* const> args) {
       return queries->setups(station);
     };
   }
-  api::service_backend backend(blocking.get_executor(), nodes, hub, sq);
+  app::service_backend backend(blocking.get_executor(), nodes, hub, sq);
   api::server server(io, server_config_of(config, listen), backend);
   try {
     server.start();

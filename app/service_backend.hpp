@@ -7,14 +7,14 @@
 
 #include <functional>
 
-namespace gyrorts::api {
+namespace gyrorts::app {
 
 // What the backend asks of the store. Each function may block (it runs on a worker thread, never
 // on an I/O thread) and throws on database failure; empty functions mean "no database".
 struct store_queries {
   std::function<bool()> database_up;
   std::function<std::size_t()> queue_depth;
-  std::function<std::vector<service::fix>(const track_query&)> tracks;
+  std::function<std::vector<service::fix>(const api::track_query&)> tracks;
   std::function<std::vector<service::fix>(std::string_view station, std::int64_t since,
                                           std::size_t limit)>
       fixes_since;
@@ -25,39 +25,41 @@ struct store_queries {
   std::function<std::string()> metrics;
 };
 
-class service_backend final : public backend {
+class service_backend final : public api::backend {
  public:
   service_backend(boost::asio::any_io_executor blocking_executor, service::node_manager& nodes,
                   service::fix_hub& hub, store_queries store);
 
-  health_view health() override;
-  std::vector<station_view> stations() override;
-  result<station_view> station(std::string_view id) override;
-  boost::asio::awaitable<result<std::vector<service::station_event>>> station_events(
+  api::health_view health() override;
+  std::vector<api::station_view> stations() override;
+  service::result<api::station_view> station(std::string_view id) override;
+  boost::asio::awaitable<service::result<std::vector<service::station_event>>> station_events(
       std::string_view id, std::size_t limit) override;
-  boost::asio::awaitable<result<std::string>> command(const command_request& request) override;
+  boost::asio::awaitable<service::result<std::string>> command(
+      const api::command_request& request) override;
   nlohmann::json control_points() override;
   nlohmann::json targets() override;
-  boost::asio::awaitable<result<nlohmann::json>> put_control_points(
+  boost::asio::awaitable<service::result<nlohmann::json>> put_control_points(
       const nlohmann::json& list) override;
-  boost::asio::awaitable<result<nlohmann::json>> put_targets(const nlohmann::json& list) override;
-  boost::asio::awaitable<result<std::vector<service::setup_record>>> setups(
+  boost::asio::awaitable<service::result<nlohmann::json>> put_targets(
+      const nlohmann::json& list) override;
+  boost::asio::awaitable<service::result<std::vector<service::setup_record>>> setups(
       std::optional<std::string> station) override;
-  boost::asio::awaitable<result<std::vector<service::fix>>> tracks(
-      const track_query& query) override;
-  boost::asio::awaitable<result<nlohmann::json>> analysis(const analysis_query& query) override;
-  boost::asio::awaitable<result<std::vector<service::fix>>> fixes_since(std::string_view station,
-                                                                        std::int64_t since_seq,
-                                                                        std::size_t limit) override;
+  boost::asio::awaitable<service::result<std::vector<service::fix>>> tracks(
+      const api::track_query& query) override;
+  boost::asio::awaitable<service::result<nlohmann::json>> analysis(
+      const api::analysis_query& query) override;
+  boost::asio::awaitable<service::result<std::vector<service::fix>>> fixes_since(
+      std::string_view station, std::int64_t since_seq, std::size_t limit) override;
   service::fix_hub& hub() override { return hub_; }
   std::string crs() override;
   std::string extra_metrics() override;
 
  private:
-  station_view view_of(const service::station& s) const;
+  api::station_view view_of(const service::station& s) const;
   // Runs a blocking store call on the worker executor and returns its value or db_unavailable.
   template <class T, class F>
-  boost::asio::awaitable<result<T>> blocking(F&& call);
+  boost::asio::awaitable<service::result<T>> blocking(F&& call);
 
   boost::asio::any_io_executor blocking_;
   service::node_manager& nodes_;
@@ -66,4 +68,4 @@ class service_backend final : public backend {
   std::string crs_;
 };
 
-}  // namespace gyrorts::api
+}  // namespace gyrorts::app

@@ -1,7 +1,7 @@
 // version_command.cpp: `gyrorts version`: the version and git commit (as `gyrorts --version`).
+#include "app/cli/command.hpp"
 #include "drivers/cli/options.hpp"
 #include "drivers/cli/version.hpp"
-#include "service/cli/command.hpp"
 
 #include <iostream>
 

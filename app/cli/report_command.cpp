@@ -1,11 +1,11 @@
 // report_command.cpp: `gyrorts report`: the paper's Tables 2-4, passes and SVG plots of stored
 // tracks.
+#include "app/cli/command.hpp"
 #include "drivers/cli/options.hpp"
 #include "service/analysis/passes.hpp"
 #include "service/analysis/report_plots.hpp"
 #include "service/analysis/report_tables.hpp"
 #include "service/analysis/track_analysis.hpp"
-#include "service/cli/command.hpp"
 #include "service/config/config.hpp"
 #include "service/hub/fix_json.hpp"
 #include "service/store/queries.hpp"

@@ -1,5 +1,5 @@
 // commands.cpp: the table of `gyrorts` subcommands (each implemented in its own *_command.cpp).
-#include "service/cli/command.hpp"
+#include "app/cli/command.hpp"
 
 #include <array>
 

@@ -1,5 +1,5 @@
-// service_backend.cpp: the api's view of the running service.
-#include "api/service_backend.hpp"
+// service_backend.cpp: the api's view of the running service (api::backend over the service).
+#include "app/service_backend.hpp"
 
 #include "geo/crs.hpp"
 #include "service/analysis/track_analysis.hpp"
@@ -8,9 +8,10 @@
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/use_awaitable.hpp>
 
-namespace gyrorts::api {
+namespace gyrorts::app {
 
 namespace asio = boost::asio;
+using namespace api;  // the types of the interface this file implements
 using service::errc;
 using service::failure;
 
@@ -19,8 +20,7 @@ service_backend::service_backend(asio::any_io_executor blocking_executor,
                                  store_queries store)
     : blocking_(std::move(blocking_executor)), nodes_(nodes), hub_(hub), store_(std::move(store)) {
   const auto& site = nodes_.config().site;
-  const auto grid = site.crs.empty() ? geo::crs::cgcs2000_zone(site.lat_deg, site.lon_deg)
-                                     : geo::crs::from_definition(site.crs);
+  const auto grid = geo::crs::of_site(site.crs, site.lat_deg, site.lon_deg);
   crs_ = grid.epsg() ? "EPSG:" + std::to_string(grid.epsg()) : grid.definition();
 }
 
@@ -38,29 +38,6 @@ asio::awaitable<result<T>> call_catching(F* call) {
   } catch (const std::exception& e) {
     co_return failure(errc::db_unavailable, e.what());
   }
-}
-
-// Well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
-bool valid_utf8(std::string_view s) {
-  static constexpr std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
-  for (std::size_t i = 0; i < s.size();) {
-    const unsigned c = static_cast<unsigned char>(s[i]);
-    const std::size_t n = c < 0x80           ? 1
-                          : (c >> 5) == 0x6  ? 2
-                          : (c >> 4) == 0xE  ? 3
-                          : (c >> 3) == 0x1E ? 4
-                                             : 0;
-    if (n == 0 || i + n > s.size()) return false;
-    std::uint32_t cp = n == 1 ? c : c & (0x7Fu >> n);
-    for (std::size_t k = 1; k < n; ++k) {
-      const unsigned cc = static_cast<unsigned char>(s[i + k]);
-      if ((cc & 0xC0u) != 0x80u) return false;
-      cp = (cp << 6) | (cc & 0x3Fu);
-    }
-    if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
-    i += n;
-  }
-  return true;
 }
 
 }  // namespace
@@ -151,29 +128,16 @@ asio::awaitable<result<nlohmann::json>> service_backend::put_control_points(
     const nlohmann::json& list) {
   auto parsed = parse_list<service::control_point_config>(list, service::parse_control_points);
   if (!parsed) co_return parsed.error();
-  for (const auto& s : nodes_.config().stations)
-    for (const auto& id : s.control_points) {
-      bool present = false;
-      for (const auto& cp : *parsed) present = present || cp.id == id;
-      if (!present)
-        co_return failure(errc::invalid_value,
-                          "control point \"" + id + "\" is used by station " + s.id);
-    }
-  nodes_.replace_control_points(std::move(*parsed));
+  if (auto replaced = nodes_.replace_control_points(std::move(*parsed)); !replaced)
+    co_return replaced.error();
   co_return control_points();
 }
 
 asio::awaitable<result<nlohmann::json>> service_backend::put_targets(const nlohmann::json& list) {
   auto parsed = parse_list<service::target_config>(list, service::parse_targets);
   if (!parsed) co_return parsed.error();
-  for (const auto& s : nodes_.config().stations)
-    for (const auto& id : s.targets) {
-      bool present = false;
-      for (const auto& t : *parsed) present = present || t.id == id;
-      if (!present)
-        co_return failure(errc::invalid_value, "target \"" + id + "\" is used by station " + s.id);
-    }
-  nodes_.replace_targets(std::move(*parsed));
+  if (auto replaced = nodes_.replace_targets(std::move(*parsed)); !replaced)
+    co_return replaced.error();
   co_return targets();
 }
 
@@ -192,10 +156,6 @@ asio::awaitable<result<std::vector<service::fix>>> service_backend::tracks(
     const track_query& query) {
   if (!nodes_.items()->target(query.target))
     co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");
-  // The station filter goes to the database as text: not UTF-8, PostgreSQL refuses the query
-  // and the answer would be a 503 (found by tests/badinput).
-  if (query.station && !valid_utf8(*query.station))
-    co_return failure(errc::malformed, "the station filter is not valid UTF-8");
   if (!store_.tracks) co_return failure(errc::db_unavailable, "no database configured");
   auto call = [this, query] {
     return store_.tracks(query);
@@ -249,4 +209,4 @@ std::string service_backend::extra_metrics() {
   return store_.metrics ? store_.metrics() : "";
 }
 
-}  // namespace gyrorts::api
+}  // namespace gyrorts::app

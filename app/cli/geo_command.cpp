@@ -1,9 +1,9 @@
 // geo_command.cpp: `gyrorts geo convergence|ellipse-gyro`, the geodetic core from the command line.
+#include "app/cli/command.hpp"
 #include "drivers/cli/options.hpp"
 #include "geo/angles.hpp"
 #include "geo/crs.hpp"
 #include "geo/statistics.hpp"
-#include "service/cli/command.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -92,8 +92,7 @@ int convergence(std::span<char* const> args) {
   std::optional<geo::crs> c;
   try {
     const auto it = options.find("--crs");
-    c = it == options.end() ? geo::crs::cgcs2000_zone(lat, lon)
-                            : geo::crs::from_definition(it->second);
+    c = geo::crs::of_site(it == options.end() ? "" : it->second, lat, lon);
   } catch (const std::invalid_argument& e) {
     throw bad_input(e.what());
   }
