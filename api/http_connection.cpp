@@ -2,8 +2,8 @@
 #include "api/connection.hpp"
 #include "api/error_mapping.hpp"
 #include "api/static_files.hpp"
+#include "drivers/use_tuple.hpp"
 
-#include <boost/asio/as_tuple.hpp>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/experimental/awaitable_operators.hpp>
 #include <boost/asio/post.hpp>
@@ -28,7 +28,6 @@ namespace gyrorts::api {
 namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
-using asio::as_tuple;
 using asio::use_awaitable;
 
 connection::connection(std::shared_ptr<server_state> state, std::uint64_t id,
@@ -86,7 +85,7 @@ asio::awaitable<void> connection::send_error_and_close(unsigned status, std::str
   res.prepare_payload();
   state_->counters.count_response(status);
   stream_.expires_after(state_->config.request_timeout);
-  co_await http::async_write(stream_, res, as_tuple(use_awaitable));
+  co_await http::async_write(stream_, res, drivers::use_tuple);
   boost::system::error_code ignored;
   stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_send, ignored);
 }
@@ -100,8 +99,7 @@ asio::awaitable<void> connection::serve_http() {
     if (buffer.size() == 0) {
       // Keep-alive: wait for the first byte of the next request with the idle timeout.
       stream_.expires_after(cfg.idle_timeout);
-      auto [ec, n] =
-          co_await stream_.async_read_some(buffer.prepare(4096), as_tuple(use_awaitable));
+      auto [ec, n] = co_await stream_.async_read_some(buffer.prepare(4096), drivers::use_tuple);
       if (ec) co_return;
       buffer.commit(n);
     }
@@ -109,17 +107,15 @@ asio::awaitable<void> connection::serve_http() {
     parser.header_limit(static_cast<std::uint32_t>(cfg.max_header_bytes));
     parser.body_limit(cfg.max_body_bytes);
     stream_.expires_after(cfg.request_timeout);
-    auto [ec, n] =
-        co_await http::async_read_header(stream_, buffer, parser, as_tuple(use_awaitable));
+    auto [ec, n] = co_await http::async_read_header(stream_, buffer, parser, drivers::use_tuple);
     if (!ec && !parser.is_done()) {
       // A client that asked may send the body only after "100 Continue" (curl does, > 1 KiB).
       if (beast::iequals(parser.get()[http::field::expect], "100-continue")) {
         http::response<http::empty_body> go_on{http::status::continue_, 11};
-        std::tie(ec, n) = co_await http::async_write(stream_, go_on, as_tuple(use_awaitable));
+        std::tie(ec, n) = co_await http::async_write(stream_, go_on, drivers::use_tuple);
       }
       if (!ec)
-        std::tie(ec, n) =
-            co_await http::async_read(stream_, buffer, parser, as_tuple(use_awaitable));
+        std::tie(ec, n) = co_await http::async_read(stream_, buffer, parser, drivers::use_tuple);
     }
     if (ec == http::error::body_limit) {
       co_await send_error_and_close(
@@ -156,7 +152,7 @@ asio::awaitable<void> connection::serve_http() {
     }
     state_->counters.count_response(res.result_int());
     stream_.expires_after(cfg.request_timeout);
-    auto [wec, wn] = co_await http::async_write(stream_, res, as_tuple(use_awaitable));
+    auto [wec, wn] = co_await http::async_write(stream_, res, drivers::use_tuple);
     if (wec) co_return;
     if (!keep) {
       boost::system::error_code ignored;

@@ -3,10 +3,10 @@
 
 #include "api/connection.hpp"
 #include "api/server_state.hpp"
+#include "drivers/spawn_log.hpp"
+#include "drivers/use_tuple.hpp"
 
-#include <boost/asio/as_tuple.hpp>
 #include <boost/asio/co_spawn.hpp>
-#include <boost/asio/detached.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
@@ -44,8 +44,7 @@ asio::awaitable<void> refuse(tcp::socket socket) {
   timer.async_wait([&socket](boost::system::error_code ec) {
     if (!ec) socket.close(ec);
   });
-  co_await asio::async_write(socket, asio::buffer(reply.data(), reply.size()),
-                             asio::as_tuple(asio::use_awaitable));
+  co_await asio::async_write(socket, asio::buffer(reply.data(), reply.size()), drivers::use_tuple);
   timer.cancel();
   boost::system::error_code ignored;
   socket.shutdown(tcp::socket::shutdown_both, ignored);
@@ -71,7 +70,8 @@ void server::start() {
   acceptor_.listen(asio::socket_base::max_listen_connections);
   state_->log("listening on " + local_endpoint().address().to_string() + ":" +
               std::to_string(local_endpoint().port()));
-  asio::co_spawn(acceptor_.get_executor(), accept_loop(), asio::detached);
+  asio::co_spawn(acceptor_.get_executor(), accept_loop(),
+                 drivers::log_exception("gyrorts api: accept"));
 }
 
 tcp::endpoint server::local_endpoint() const {
@@ -85,14 +85,13 @@ const api_counters& server::counters() const {
 asio::awaitable<void> server::accept_loop() {
   const auto state = state_;
   for (;;) {
-    auto [ec, socket] = co_await acceptor_.async_accept(asio::make_strand(io_),
-                                                        asio::as_tuple(asio::use_awaitable));
+    auto [ec, socket] = co_await acceptor_.async_accept(asio::make_strand(io_), drivers::use_tuple);
     if (!acceptor_.is_open()) co_return;
     if (ec) {
       if (ec == asio::error::operation_aborted) co_return;
       // Out of descriptors and the like: wait a little rather than spin.
       asio::steady_timer pause(co_await asio::this_coro::executor, std::chrono::milliseconds(50));
-      co_await pause.async_wait(asio::as_tuple(asio::use_awaitable));
+      co_await pause.async_wait(drivers::use_tuple);
       continue;
     }
     boost::system::error_code ignored;
@@ -112,7 +111,7 @@ asio::awaitable<void> server::accept_loop() {
     if (!conn) {
       state->counters.connections_refused.fetch_add(1);
       const auto ex = socket.get_executor();
-      asio::co_spawn(ex, refuse(std::move(socket)), asio::detached);
+      asio::co_spawn(ex, refuse(std::move(socket)), drivers::log_exception("gyrorts api: refuse"));
       continue;
     }
     state->counters.connections_open.fetch_add(1);
@@ -122,7 +121,7 @@ asio::awaitable<void> server::accept_loop() {
           co_await conn->run();
           state->counters.connections_open.fetch_sub(1);
         },
-        asio::detached);
+        drivers::log_exception("gyrorts api: connection"));
   }
 }
 
@@ -149,7 +148,7 @@ asio::awaitable<void> server::shutdown(std::chrono::milliseconds grace) {
   const auto deadline = std::chrono::steady_clock::now() + grace;
   while (state_->live_connections() > 0 && std::chrono::steady_clock::now() < deadline) {
     tick.expires_after(std::chrono::milliseconds(10));
-    co_await tick.async_wait(asio::as_tuple(asio::use_awaitable));
+    co_await tick.async_wait(drivers::use_tuple);
   }
   if (state_->live_connections() > 0) {
     state_->log("closing " + std::to_string(state_->live_connections()) +
@@ -158,7 +157,7 @@ asio::awaitable<void> server::shutdown(std::chrono::milliseconds grace) {
     const auto hard = std::chrono::steady_clock::now() + std::chrono::seconds(2);
     while (state_->live_connections() > 0 && std::chrono::steady_clock::now() < hard) {
       tick.expires_after(std::chrono::milliseconds(10));
-      co_await tick.async_wait(asio::as_tuple(asio::use_awaitable));
+      co_await tick.async_wait(drivers::use_tuple);
     }
   }
   state_->log("stopped");

@@ -1,12 +1,12 @@
 // stream_connection.cpp: the WebSocket stream: filters, `since` replay, live fan-out, close codes.
 #include "api/connection.hpp"
 #include "api/error_mapping.hpp"
+#include "drivers/spawn_log.hpp"
+#include "drivers/use_tuple.hpp"
 #include "service/hub/fix_json.hpp"
 
-#include <boost/asio/as_tuple.hpp>
 #include <boost/asio/buffer.hpp>
 #include <boost/asio/co_spawn.hpp>
-#include <boost/asio/detached.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/this_coro.hpp>
 #include <boost/asio/use_awaitable.hpp>
@@ -29,7 +29,6 @@ namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
 namespace websocket = beast::websocket;
-using asio::as_tuple;
 using asio::use_awaitable;
 
 namespace {
@@ -119,7 +118,7 @@ asio::awaitable<void> connection::serve_stream(http_request req, const request_t
       [](websocket::response_type& res) { res.set(http::field::server, "gyrorts"); }));
   ws_->read_message_max(64 * 1024);
   ws_->text(true);
-  auto [aec] = co_await ws_->async_accept(req, as_tuple(use_awaitable));
+  auto [aec] = co_await ws_->async_accept(req, drivers::use_tuple);
   if (aec) co_return;
   state_->counters.count_response(101);
   const client_count counted(state_->counters.websocket_clients);
@@ -131,7 +130,8 @@ asio::awaitable<void> connection::serve_stream(http_request req, const request_t
   sub_ = state_->service.hub().subscribe(executor, filter_);
   if (stopping_) sub_->cancel();
   asio::co_spawn(
-      executor, [self = shared_from_this()] { return self->read_loop(); }, asio::detached);
+      executor, [self = shared_from_this()] { return self->read_loop(); },
+      drivers::log_exception("gyrorts api: stream reader"));
 
   std::map<std::string, std::int64_t> replayed;
   bool ok = true;
@@ -234,7 +234,7 @@ asio::awaitable<bool> connection::write_frame(const std::string& text) {
 }
 
 asio::awaitable<bool> connection::send_message(const std::string& text) {
-  auto [ec, n] = co_await ws_->async_write(asio::buffer(text), as_tuple(use_awaitable));
+  auto [ec, n] = co_await ws_->async_write(asio::buffer(text), drivers::use_tuple);
   if (ec) co_return false;
   state_->counters.websocket_frames_sent.fetch_add(1, std::memory_order_relaxed);
   co_return true;
@@ -262,7 +262,7 @@ asio::awaitable<bool> connection::write_live(const std::vector<service::shared_f
 asio::awaitable<void> connection::close_stream(const websocket::close_reason& reason) {
   auto timer = watchdog(co_await asio::this_coro::executor);
   // A failed close needs nothing more: the connection ends either way.
-  (void)co_await ws_->async_close(reason, as_tuple(use_awaitable));
+  (void)co_await ws_->async_close(reason, drivers::use_tuple);
   timer.cancel();
 }
 
@@ -270,7 +270,7 @@ asio::awaitable<void> connection::close_stream(const websocket::close_reason& re
 asio::awaitable<void> connection::read_loop() {
   beast::flat_buffer buffer;
   for (;;) {
-    auto [ec, n] = co_await ws_->async_read(buffer, as_tuple(use_awaitable));
+    auto [ec, n] = co_await ws_->async_read(buffer, drivers::use_tuple);
     if (ec) break;
     buffer.consume(buffer.size());
   }

@@ -3,6 +3,7 @@
 #include "app/cli/command.hpp"
 #include "app/service_backend.hpp"
 #include "drivers/cli/options.hpp"
+#include "drivers/spawn_log.hpp"
 #include "geo/crs.hpp"
 #include "service/config/config.hpp"
 #include "service/hub/fix_hub.hpp"
@@ -13,7 +14,6 @@
 #include "service/store/queries.hpp"
 
 #include <boost/asio/co_spawn.hpp>
-#include <boost/asio/detached.hpp>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/address.hpp>
@@ -342,7 +342,7 @@ int serve_command(std::span<char* const> args) {
           station_io.stop();
           io.stop();
         },
-        asio::detached);
+        drivers::log_exception("gyrorts serve: shutdown"));
   });
 
   std::vector<std::thread> threads;

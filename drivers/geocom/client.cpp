@@ -1,7 +1,8 @@
 // client.cpp: the GeoCOM client's coroutines: connect, reconnect with backoff, call with timeout.
 #include "drivers/geocom/client.hpp"
 
-#include <boost/asio/as_tuple.hpp>
+#include "drivers/use_tuple.hpp"
+
 #include <boost/asio/connect.hpp>
 #include <boost/asio/experimental/awaitable_operators.hpp>
 #include <boost/asio/this_coro.hpp>
@@ -21,7 +22,7 @@ using tcp = asio::ip::tcp;
 
 namespace {
 
-constexpr auto use_tuple = asio::as_tuple(asio::use_awaitable);
+using drivers::use_tuple;
 
 asio::awaitable<boost::system::error_code> resolve_and_connect(tcp::socket& socket,
                                                                std::string host,

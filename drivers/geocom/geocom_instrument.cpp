@@ -6,8 +6,8 @@
 #include "drivers/geocom/rpc_com.hpp"
 #include "drivers/geocom/rpc_tmc.hpp"
 #include "drivers/geocom/rpc_vendor.hpp"
+#include "drivers/use_tuple.hpp"
 
-#include <boost/asio/as_tuple.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/use_awaitable.hpp>
 
@@ -38,7 +38,7 @@ asio::awaitable<result<void>> geocom_instrument::simple(request message,
 
 asio::awaitable<void> geocom_instrument::pause(std::chrono::milliseconds delay) {
   asio::steady_timer timer(client_.get_executor(), delay);
-  co_await timer.async_wait(asio::as_tuple(asio::use_awaitable));
+  co_await timer.async_wait(drivers::use_tuple);
 }
 
 asio::awaitable<result<void>> geocom_instrument::connect() {

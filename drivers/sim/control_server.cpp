@@ -2,9 +2,9 @@
 #include "drivers/sim/control_server.hpp"
 
 #include "drivers/sim/control_routes.hpp"
+#include "drivers/spawn_log.hpp"
 
 #include <boost/asio/co_spawn.hpp>
-#include <boost/asio/detached.hpp>
 #include <boost/asio/redirect_error.hpp>
 #include <boost/asio/use_awaitable.hpp>
 #include <boost/beast/core.hpp>
@@ -32,7 +32,7 @@ std::uint16_t control_server::port() const {
 }
 
 void control_server::start() {
-  asio::co_spawn(io_, accept_loop(), asio::detached);
+  asio::co_spawn(io_, accept_loop(), drivers::log_exception("gyrorts-sim: control accept"));
 }
 
 void control_server::stop() {
@@ -49,7 +49,8 @@ asio::awaitable<void> control_server::accept_loop() {
       if (ec == asio::error::operation_aborted || !acceptor_.is_open()) co_return;
       continue;
     }
-    asio::co_spawn(io_, session(std::move(socket)), asio::detached);
+    asio::co_spawn(io_, session(std::move(socket)),
+                   drivers::log_exception("gyrorts-sim: control session"));
   }
 }
 

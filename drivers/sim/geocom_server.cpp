@@ -1,8 +1,9 @@
 // geocom_server.cpp: accept loop and the serial-line-like session (framer in, replies out).
 #include "drivers/sim/geocom_server.hpp"
 
+#include "drivers/spawn_log.hpp"
+
 #include <boost/asio/co_spawn.hpp>
-#include <boost/asio/detached.hpp>
 #include <boost/asio/redirect_error.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/use_awaitable.hpp>
@@ -30,7 +31,7 @@ std::uint16_t geocom_server::port() const {
 }
 
 void geocom_server::start() {
-  asio::co_spawn(io_, accept_loop(), asio::detached);
+  asio::co_spawn(io_, accept_loop(), drivers::log_exception("gyrorts-sim: GeoCOM accept"));
 }
 
 void geocom_server::stop() {
@@ -62,7 +63,8 @@ asio::awaitable<void> geocom_server::accept_loop() {
     drop();  // one client at a time: the newcomer takes the line
     current_ = std::make_shared<tcp::socket>(std::move(socket));
     sim_.set_connected(true);
-    asio::co_spawn(io_, session(current_, ++generation_), asio::detached);
+    asio::co_spawn(io_, session(current_, ++generation_),
+                   drivers::log_exception("gyrorts-sim: GeoCOM session"));
   }
 }
 

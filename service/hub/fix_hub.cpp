@@ -1,9 +1,9 @@
 // fix_hub.cpp: one serialisation per fix or event, a ring per station, non-blocking fan-out.
 #include "service/hub/fix_hub.hpp"
 
+#include "drivers/use_tuple.hpp"
 #include "service/hub/fix_json.hpp"
 
-#include <boost/asio/as_tuple.hpp>
 #include <boost/asio/use_awaitable.hpp>
 
 #include <algorithm>
@@ -24,8 +24,7 @@ subscription::subscription(boost::asio::any_io_executor ex, stream_filter filter
 
 boost::asio::awaitable<shared_frame> subscription::next() {
   if (ended_.load()) co_return nullptr;
-  auto [ec, frame] =
-      co_await channel_.async_receive(boost::asio::as_tuple(boost::asio::use_awaitable));
+  auto [ec, frame] = co_await channel_.async_receive(drivers::use_tuple);
   if (ec || ended_.load()) co_return nullptr;
   co_return frame;
 }

@@ -139,13 +139,21 @@ TEST(E2EBackend, SetupsEventsTracksAndAnalysisFromPostgres) {
       http_get(port, "/api/v1/stations/" + site.station + "/events?limit=10000", viewer_token);
   ASSERT_EQ(events.status, 200);
   // Every event (state changes, commands, faults) is a state message on the stream and a row.
+  // The stream opens once the service answers, and the station may have connected to its
+  // instrument just before: the stored events end with exactly the ones the stream saw, and only
+  // the first few (the link coming up, the first level) may precede it.
   std::vector<std::pair<std::string, std::string>> stored, stream_states;
   const auto event_list = events.doc()["events"];
   for (const auto& e : event_list) stored.emplace_back(e["state"], e["reason"]);
   for (const auto& m : site.ws->messages())
     if (m.value("type", "") == "state") stream_states.emplace_back(m["state"], m["reason"]);
-  EXPECT_EQ(stored, stream_states) << events.body;
   ASSERT_FALSE(stream_states.empty());
+  ASSERT_GE(stored.size(), stream_states.size()) << events.body;
+  const auto before_stream = stored.size() - stream_states.size();
+  EXPECT_LE(before_stream, 3u) << "events stored before the stream opened:\n" << events.body;
+  const decltype(stored) seen_part(stored.begin() + static_cast<std::ptrdiff_t>(before_stream),
+                                   stored.end());
+  EXPECT_EQ(seen_part, stream_states) << events.body;
   EXPECT_EQ(stream_states.back().first, "set_up");  // after the stop above
 
   // Tracks: oldest first, each fix exactly as the stream sent it.

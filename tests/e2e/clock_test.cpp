@@ -21,6 +21,23 @@ void set_offset(const std::filesystem::path& file, const std::string& offset) {
   std::filesystem::rename(tmp, file);
 }
 
+// libfaketime 0.9.10 preloaded ahead of the sanitizer runtime now and then hangs the process
+// before main ("Unexpected recursive calls to clock_gettime() without proper initialization"
+// on stderr, then nothing): none of the service has run yet, so a start that never announced
+// its port is tried once more. A service that fails to start fails both times.
+std::unique_ptr<single_site> start_under_faketime(const site_options& o) {
+  for (int attempt = 1;; ++attempt) {
+    try {
+      return std::make_unique<single_site>(o);
+    } catch (const std::runtime_error& e) {
+      if (attempt == 2 ||
+          std::string(e.what()).find("did not start listening") == std::string::npos)
+        throw;
+      std::printf("gyrorts serve under libfaketime did not start (%s): once more\n", e.what());
+    }
+  }
+}
+
 // The fixes that arrived within `window` of steady time after the call.
 std::size_t fixes_within(single_site& site, std::chrono::seconds window) {
   const auto before = site.fixes().size();
@@ -41,7 +58,8 @@ TEST(E2EFaultKill, WallClockJumpsTrackingContinuesSeqsIncrease) {
                  {"FAKETIME_NO_CACHE", "1"},
                  {"FAKETIME_DONT_FAKE_MONOTONIC", "1"},
                  {"ASAN_OPTIONS", (asan.empty() ? "" : asan + ":") + "verify_asan_link_order=0"}};
-  single_site site(o);
+  const auto started = start_under_faketime(o);
+  single_site& site = *started;
   ASSERT_TRUE(site.flowing(60, seconds(150))) << "never started tracking";
   const auto window = seconds(fault_long() ? 20 : 5);
   const auto window_s = static_cast<double>(window.count());

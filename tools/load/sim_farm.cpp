@@ -3,9 +3,9 @@
 
 #include "drivers/geocom/codec.hpp"
 #include "drivers/sim/scene.hpp"
+#include "drivers/spawn_log.hpp"
 
 #include <boost/asio/co_spawn.hpp>
-#include <boost/asio/detached.hpp>
 #include <boost/asio/ip/address.hpp>
 #include <boost/asio/redirect_error.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -113,7 +113,8 @@ sim_farm::~sim_farm() {
 }
 
 void sim_farm::start() {
-  for (auto& in : instruments_) asio::co_spawn(io_, accept_loop(*in), asio::detached);
+  for (auto& in : instruments_)
+    asio::co_spawn(io_, accept_loop(*in), drivers::log_exception("gyrorts-load: accept"));
   thread_ = std::thread([this] { io_.run(); });
 }
 
@@ -150,7 +151,8 @@ asio::awaitable<void> sim_farm::accept_loop(instrument& in) {
       in.current->close(ignored);
     }
     in.sim->set_connected(true);
-    asio::co_spawn(io_, session(in, std::move(socket), ++in.generation), asio::detached);
+    asio::co_spawn(io_, session(in, std::move(socket), ++in.generation),
+                   drivers::log_exception("gyrorts-load: session"));
   }
 }
 

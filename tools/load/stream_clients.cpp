@@ -1,9 +1,10 @@
 // stream_clients.cpp: the WebSocket clients (Boost.Beast coroutines) and their cheap frame scan.
 #include "tools/load/stream_clients.hpp"
 
-#include <boost/asio/as_tuple.hpp>
+#include "drivers/spawn_log.hpp"
+#include "drivers/use_tuple.hpp"
+
 #include <boost/asio/co_spawn.hpp>
-#include <boost/asio/detached.hpp>
 #include <boost/asio/ip/address.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/use_awaitable.hpp>
@@ -96,7 +97,7 @@ void stream_clients::start() {
           auto& s = stats_[i];
           auto& lowest = beast::get_lowest_layer(c->ws);
           const tcp::endpoint at(asio::ip::make_address(host_), port_);
-          auto [cec] = co_await lowest.async_connect(at, asio::as_tuple(asio::use_awaitable));
+          auto [cec] = co_await lowest.async_connect(at, drivers::use_tuple);
           if (cec) {
             s.closed_early = true;
             s.close_reason = "connect: " + cec.message();
@@ -109,7 +110,7 @@ void stream_clients::start() {
           c->ws.read_message_max(1 << 20);
           const std::string target = "/api/v1/stream?access_token=" + token_;
           auto [hec] = co_await c->ws.async_handshake(host_ + ":" + std::to_string(port_), target,
-                                                      asio::as_tuple(asio::use_awaitable));
+                                                      drivers::use_tuple);
           handshakes_.fetch_add(1);
           if (hec) {
             s.closed_early = true;
@@ -119,7 +120,7 @@ void stream_clients::start() {
           s.connected = true;
           beast::flat_buffer buffer;
           for (;;) {
-            auto [ec, n] = co_await c->ws.async_read(buffer, asio::as_tuple(asio::use_awaitable));
+            auto [ec, n] = co_await c->ws.async_read(buffer, drivers::use_tuple);
             if (ec) {
               if (!stopping_.load()) {
                 s.closed_early = true;
@@ -140,7 +141,7 @@ void stream_clients::start() {
             buffer.consume(n);
           }
         },
-        asio::detached);
+        drivers::log_exception("gyrorts-load: stream client"));
   }
   thread_ = std::thread([this] { io_.run(); });
 }
