@@ -8,10 +8,10 @@ target_link_libraries(e2e_support PUBLIC gyrorts_test_http PkgConfig::PQXX nlohm
                                          Threads::Threads PRIVATE gyrorts_boost gyrorts_warnings)
 target_include_directories(e2e_support PUBLIC ${PROJECT_SOURCE_DIR})
 
-# e2e_add_test(NAME SOURCES ... [TIMEOUT s]): like gyrorts_add_test, with the paths of the two
-# programs.
+# e2e_add_test(NAME SOURCES ... [TIMEOUT s] [ALONE]): like gyrorts_add_test, with the paths of the
+# two programs; ALONE: ctest runs its tests with nothing beside them.
 function(e2e_add_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "ALONE" "TIMEOUT" "SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE e2e_support GTest::gtest GTest::gtest_main
                                         gyrorts_warnings)
@@ -22,6 +22,9 @@ function(e2e_add_test name)
     GYRORTS_E2E_SIM_BIN="$<TARGET_FILE:gyrorts-sim>")
   add_dependencies(${name} gyrorts gyrorts-sim)
   set(props LABELS integration TIMEOUT ${T_TIMEOUT} COST 60)
+  if(T_ALONE)
+    list(APPEND props RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES ${props})
 endfunction()
 
@@ -32,7 +35,9 @@ e2e_add_test(e2e_tests TIMEOUT 360
 # service's monotonic timerfd (see the file's head).
 add_library(e2e_timerfd_passthrough MODULE timerfd_passthrough.cpp)
 set_target_properties(e2e_timerfd_passthrough PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS "")
-e2e_add_test(e2e_clock_tests TIMEOUT 420 SOURCES clock_test.cpp)
+# Alone: under a loaded machine libfaketime's start-up, preloaded ahead of the sanitizer runtime,
+# has hung `gyrorts serve` before main (twice in a row in one run); on a quiet one it has not.
+e2e_add_test(e2e_clock_tests TIMEOUT 420 ALONE SOURCES clock_test.cpp)
 target_compile_definitions(e2e_clock_tests PRIVATE
   GYRORTS_E2E_TIMERFD_SHIM="$<TARGET_FILE:e2e_timerfd_passthrough>")
 add_dependencies(e2e_clock_tests e2e_timerfd_passthrough)
