@@ -74,7 +74,9 @@ TEST(Control, FaultsAndErrors) {
   EXPECT_EQ(route_control(sim, "POST", "/fault/garbage", R"({"mode": "noise"})").status, 200);
   EXPECT_EQ(route_control(sim, "POST", "/fault/garbage", R"({"mode": "loud"})").status, 400);
   EXPECT_EQ(sim.faults().garbage.size(), 1u);
-  const auto reboot = route_control(sim, "POST", "/fault/reboot", R"({"busy_s": 5})");
+  // The scene runs 1000 times faster than real time: a day of scene time is 86 s of real time,
+  // long enough that the instrument is still busy when the status is read under any load.
+  const auto reboot = route_control(sim, "POST", "/fault/reboot", R"({"busy_s": 86400})");
   EXPECT_EQ(reboot.status, 200);
   EXPECT_EQ(route_control(sim, "POST", "/fault/reboot", R"({"busy": 5})").status, 400);
   EXPECT_EQ(route_control(sim, "GET", "/fault/drop", "").status, 405);
