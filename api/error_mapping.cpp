@@ -1,7 +1,7 @@
 // error_mapping.cpp: error codes of every category to HTTP status, code and message.
 #include "api/error_mapping.hpp"
 
-#include "drivers/geocom/errc.hpp"
+#include "drivers/instrument_error.hpp"
 
 #include <boost/asio/error.hpp>
 #include <boost/system/errc.hpp>
@@ -34,19 +34,15 @@ unsigned service_status(service::errc code) {
   return 500;
 }
 
-http_error client_error(const service::failure& f) {
-  using geocom::client_errc;
-  switch (static_cast<client_errc>(f.code.value())) {
-    case client_errc::timeout:
-      return {504, "instrument_timeout", f.message};
-    case client_errc::link_down:
-    case client_errc::not_connected:
-    case client_errc::connect_failed:
-    case client_errc::busy:
-      return {503, "instrument_unavailable", f.message};
-    default:
-      return {502, "instrument_error", f.message};
-  }
+// Any instrument's error, by its condition: the instrument did not answer (504), cannot be reached
+// or is busy (503), or answered with an error (502). The message names the instrument's own code.
+http_error instrument_error(const service::failure& f, std::string message) {
+  using drivers::instrument_condition;
+  if (f.code == instrument_condition::timeout)
+    return {504, "instrument_timeout", std::move(message)};
+  if (f.code == instrument_condition::link_lost || f.code == instrument_condition::busy)
+    return {503, "instrument_unavailable", std::move(message)};
+  return {502, "instrument_error", std::move(message)};
 }
 
 }  // namespace
@@ -58,11 +54,11 @@ http_error to_http(const service::failure& f) {
     const auto code = static_cast<service::errc>(f.code.value());
     return {service_status(code), service::errc_name(code), std::move(message)};
   }
-  if (cat == geocom::rc_category()) {
-    return {502, "instrument_error",
-            std::string(geocom::rc_name(f.code.value())) + ": " + std::move(message)};
+  if (drivers::is_instrument_error(f.code)) {
+    // The code's own text ("GRC_AUT_NO_TARGET: ...") leads whatever the caller added.
+    if (!f.message.empty()) message = f.code.message() + ": " + message;
+    return instrument_error(f, std::move(message));
   }
-  if (cat == geocom::client_category()) return client_error({f.code, std::move(message)});
   if (f.code == boost::asio::error::timed_out || f.code == boost::system::errc::timed_out) {
     return {504, "timeout", std::move(message)};
   }

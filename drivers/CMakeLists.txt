@@ -1,5 +1,5 @@
 # drivers: the instrument interface, the GeoCOM codec and client, and the simulator executable.
-add_library(gyrorts_drivers STATIC instrument.cpp)
+add_library(gyrorts_drivers STATIC instrument.cpp instrument_error.cpp)
 gyrorts_layer_headers(gyrorts_drivers drivers)
 target_link_libraries(gyrorts_drivers PUBLIC gyrorts_geo gyrorts_boost PRIVATE gyrorts_warnings)
 

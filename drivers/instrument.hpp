@@ -1,6 +1,8 @@
 // instrument.hpp: the interface the service drives every gyro RTS through (GeoCOM or otherwise).
 #pragma once
 
+#include "drivers/instrument_error.hpp"
+
 #include <boost/asio/awaitable.hpp>
 #include <boost/system/error_code.hpp>
 #include <boost/system/result.hpp>
@@ -14,6 +16,8 @@ namespace gyrorts::drivers {
 
 // Failure contract: expected domain failures (no target, timeout, link down, bad reply) are values
 // carried in the error_code of a result; only programming errors and resource exhaustion throw.
+// Callers compare the codes with drivers::instrument_condition (instrument_error.hpp), never with a
+// protocol's own numbers.
 template <class T>
 using result = boost::system::result<T, boost::system::error_code>;
 
@@ -60,8 +64,9 @@ struct measurement {
   clock::time_point measured_at;  // measurement epoch (instrument time mapped to UTC, or receipt
                                   // time minus the configured latency)
   clock::time_point received_at;  // when the reply's last byte arrived
-  int rc = 0;                     // the GeoCOM return code of the reply
-  severity rc_severity = severity::ok;
+  // The instrument answered with a warning that still carried data (angles not fully corrected,
+  // say): the measurement is usable, the fix is flagged.
+  bool warning = false;
 };
 
 enum class edm_mode : std::uint8_t { single_standard, single_fast, tracking_continuous };

@@ -2,6 +2,7 @@
 add_library(gyrorts_geo STATIC
   angles.cpp
   crs.cpp
+  errc.cpp
   error_model.cpp
   free_station.cpp
   kalman.cpp
@@ -12,5 +13,5 @@ add_library(gyrorts_geo STATIC
 )
 gyrorts_layer_headers(gyrorts_geo geo)
 target_link_libraries(gyrorts_geo
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen Boost::boost
   PRIVATE gyrorts_warnings PkgConfig::PROJ)

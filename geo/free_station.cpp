@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace gyrorts::geo {
@@ -49,12 +50,12 @@ struct model_row {
   Eigen::Matrix3d b;
 };
 
-model_row model(const Eigen::Vector4d& x, const grid_point& cp) {
+std::optional<model_row> model(const Eigen::Vector4d& x, const grid_point& cp) {
   const double dn = cp.northing - x(0);
   const double de = cp.easting - x(1);
   const double d2 = dn * dn + de * de;
   const double d = std::sqrt(d2);
-  if (!(d > 1e-6)) throw std::invalid_argument("free station: a control point at the station");
+  if (!(d > 1e-6)) return std::nullopt;  // a control point at the station
   model_row m;
   m.f << std::atan2(de, dn) - x(3), d, cp.height - x(2);
   m.a << de / d2, -dn / d2, 0.0, -1.0,  //
@@ -65,7 +66,8 @@ model_row model(const Eigen::Vector4d& x, const grid_point& cp) {
 }
 
 // Start values: a rotation-only fit of the instrument-frame points onto the grid points.
-Eigen::Vector4d approximate(std::span<const control_sight> sights, const std::vector<reduced>& r) {
+result<Eigen::Vector4d> approximate(std::span<const control_sight> sights,
+                                    const std::vector<reduced>& r) {
   Eigen::Vector2d local_mean = Eigen::Vector2d::Zero();
   Eigen::Vector2d grid_mean = Eigen::Vector2d::Zero();
   double height = 0.0;
@@ -88,15 +90,18 @@ Eigen::Vector4d approximate(std::span<const control_sight> sights, const std::ve
     dot += p.dot(q);
     cross += p.x() * q.y() - p.y() * q.x();
   }
-  if (std::hypot(dot, cross) < 1e-6) {
-    throw std::invalid_argument("free station: control points too close together to orient");
+  // (Eigen's vectors convert from anything, so the result's alternative is named.)
+  if (!(std::hypot(dot, cross) >= 1e-6)) {
+    return result<Eigen::Vector4d>(boost::system::in_place_error,
+                                   make_error_code(errc::points_too_close));
   }
   const double omega = std::atan2(cross, dot);
   const Eigen::Vector2d rotated(
       std::cos(omega) * local_mean.x() - std::sin(omega) * local_mean.y(),
       std::sin(omega) * local_mean.x() + std::cos(omega) * local_mean.y());
   const Eigen::Vector2d station = grid_mean - rotated;
-  return {station.x(), station.y(), height, omega};
+  return result<Eigen::Vector4d>(boost::system::in_place_value,
+                                 Eigen::Vector4d(station.x(), station.y(), height, omega));
 }
 
 struct group_test {
@@ -154,23 +159,22 @@ double sight_residual::max_abs_w() const {
   return std::max({std::abs(w_hz), std::abs(w_distance), std::abs(w_height)});
 }
 
-free_station_result solve_free_station(std::span<const control_sight> sights,
-                                       double instrument_height, const reduction_params& params,
-                                       const sigma_model& sigma,
-                                       const free_station_options& options) {
-  if (sights.empty()) throw std::invalid_argument("free station: no control sights");
-  free_station_result result;
+result<free_station_result> solve_free_station(std::span<const control_sight> sights,
+                                               double instrument_height,
+                                               const reduction_params& params,
+                                               const sigma_model& sigma,
+                                               const free_station_options& options) {
+  if (sights.empty()) return make_error_code(errc::no_sights);
+  free_station_result solution;
   if (sights.size() == 1) {
-    if (!options.gyro_omega) {
-      throw std::invalid_argument("free station: one control point needs a gyro omega");
-    }
+    if (!options.gyro_omega) return make_error_code(errc::needs_gyro_omega);
     const control_sight& s = sights.front();
-    result.setup =
+    solution.setup =
         backsight_setup(s.control_point, s.observation, instrument_height, s.reflector_height,
                         *options.gyro_omega, params, sigma, s.control_point_cov);
-    result.residuals.push_back({s.id});
-    result.backsight_only = true;
-    return result;
+    solution.residuals.push_back({s.id});
+    solution.backsight_only = true;
+    return solution;
   }
 
   const std::size_t k = sights.size();
@@ -181,14 +185,19 @@ free_station_result solve_free_station(std::span<const control_sight> sights,
   for (const control_sight& s : sights)
     red.push_back(reduce_sight(s, instrument_height, params, sigma));
 
-  Eigen::Vector4d x = approximate(sights, red);
+  const auto start = approximate(sights, red);
+  if (!start) return start.error();
+  Eigen::Vector4d x = *start;
   if (gyro) x(3) = *options.gyro_omega;  // the gyro is the better start for omega
   Eigen::MatrixXd a(rows, 4);
   Eigen::VectorXd w(rows);
   Eigen::MatrixXd q = Eigen::MatrixXd::Zero(rows, rows);
+  // False when a control point lies at the current estimate of the station.
   const auto linearise = [&] {
     for (std::size_t i = 0; i < k; ++i) {
-      const model_row m = model(x, sights[i].control_point);
+      const auto found = model(x, sights[i].control_point);
+      if (!found) return false;
+      const model_row& m = *found;
       const auto r0 = static_cast<Eigen::Index>(3 * i);
       a.block<3, 4>(r0, 0) = m.a;
       w.segment<3>(r0) = red[i].l - m.f;
@@ -200,33 +209,36 @@ free_station_result solve_free_station(std::span<const control_sight> sights,
       w(rows - 1) = angle_difference(*options.gyro_omega, x(3));
       q(rows - 1, rows - 1) = sigma.gyro * sigma.gyro;
     }
+    return true;
   };
 
   Eigen::MatrixXd p;
   Eigen::Matrix4d n_inv;
   for (int iter = 0; iter < std::max(1, options.max_iterations); ++iter) {
-    linearise();
+    if (!linearise()) return make_error_code(errc::control_point_at_station);
     p = q.llt().solve(Eigen::MatrixXd::Identity(rows, rows));
     const Eigen::Matrix4d n = a.transpose() * p * a;
     const Eigen::LLT<Eigen::Matrix4d> llt(n);
-    if (llt.info() != Eigen::Success)
-      throw std::invalid_argument("free station: singular geometry");
+    if (llt.info() != Eigen::Success) return make_error_code(errc::singular_geometry);
     const Eigen::Vector4d dx = llt.solve(a.transpose() * p * w);
+    if (!dx.allFinite()) return make_error_code(errc::singular_geometry);
     x += dx;
     n_inv = llt.solve(Eigen::Matrix4d::Identity());
     if (dx.head<3>().norm() < 1e-9 && std::abs(dx(3)) < 1e-12) break;
   }
-  linearise();  // residuals at the solution: e = l - f(x)
+  // Residuals at the solution: e = l - f(x).
+  if (!linearise()) return make_error_code(errc::control_point_at_station);
   p = q.llt().solve(Eigen::MatrixXd::Identity(rows, rows));
   n_inv = (a.transpose() * p * a).llt().solve(Eigen::Matrix4d::Identity());
 
-  result.setup.station = {x(0), x(1), x(2)};
-  result.setup.omega = normalize_2pi(x(3));
-  result.setup.covariance = n_inv;
-  result.setup.instrument_height = instrument_height;
-  result.degrees_of_freedom = static_cast<int>(rows) - 4;
+  solution.setup.station = {x(0), x(1), x(2)};
+  solution.setup.omega = normalize_2pi(x(3));
+  solution.setup.covariance = n_inv;
+  solution.setup.instrument_height = instrument_height;
+  solution.degrees_of_freedom = static_cast<int>(rows) - 4;
   const double vtpv = w.dot(p * w);
-  result.sigma0 = result.degrees_of_freedom > 0 ? std::sqrt(vtpv / result.degrees_of_freedom) : 1.0;
+  solution.sigma0 =
+      solution.degrees_of_freedom > 0 ? std::sqrt(vtpv / solution.degrees_of_freedom) : 1.0;
 
   // Baarda's w for correlated observations, w_j = (P e)_j / sqrt((P Q_ee P)_jj), and the group
   // test of each sight over its three observations.
@@ -249,21 +261,21 @@ free_station_result solve_free_station(std::span<const control_sight> sights,
       s.failed = margin > 1.0;
       if (margin > worst) {
         worst = margin;
-        result.suspect = s.id;
+        solution.suspect = s.id;
       }
     }
-    result.residuals.push_back(std::move(s));
+    solution.residuals.push_back(std::move(s));
   }
   if (gyro) {
-    result.gyro_residual = w(rows - 1);
-    result.gyro_w = w_test(rows - 1);
+    solution.gyro_residual = w(rows - 1);
+    solution.gyro_w = w_test(rows - 1);
     if (pqp(rows - 1, rows - 1) > 1e-30) {
       const double margin =
-          result.gyro_w * result.gyro_w / chi_square_quantile(options.test_probability, 1);
-      if (margin > worst) result.suspect = "gyro";
+          solution.gyro_w * solution.gyro_w / chi_square_quantile(options.test_probability, 1);
+      if (margin > worst) solution.suspect = "gyro";
     }
   }
-  return result;
+  return solution;
 }
 
 }  // namespace gyrorts::geo

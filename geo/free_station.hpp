@@ -1,6 +1,7 @@
 // free_station.hpp: least-squares free station (Gauss-Markov: N, E, H, omega) with a blunder test.
 #pragma once
 
+#include "geo/errc.hpp"
 #include "geo/error_model.hpp"
 #include "geo/polar.hpp"
 #include "geo/reductions.hpp"
@@ -66,11 +67,13 @@ struct free_station_result {
 double chi_square_quantile(double probability, int dof);
 
 // Solves the station from two or more control sights (plus the optional gyro omega), or, with one
-// sight and a gyro omega, falls back to backsight_setup. Throws std::invalid_argument when the
-// problem has no solution (no sights, one sight without a gyro omega, or a degenerate geometry).
-free_station_result solve_free_station(std::span<const control_sight> sights,
-                                       double instrument_height, const reduction_params& params,
-                                       const sigma_model& sigma,
-                                       const free_station_options& options = {});
+// sight and a gyro omega, falls back to backsight_setup. When the problem has no solution the
+// result is the reason (geo::errc): no sights, one sight without a gyro omega, a control point at
+// the station, control points too close together, or a singular geometry.
+result<free_station_result> solve_free_station(std::span<const control_sight> sights,
+                                               double instrument_height,
+                                               const reduction_params& params,
+                                               const sigma_model& sigma,
+                                               const free_station_options& options = {});
 
 }  // namespace gyrorts::geo

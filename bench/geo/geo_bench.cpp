@@ -70,7 +70,7 @@ void free_station_3_control_points(benchmark::State& state) {
   options.gyro_omega = g.omega;
   const long before = test::heap_allocations.load();
   for (auto _ : state) {
-    const free_station_result r = solve_free_station(sights, 0.0, g.params, sigma, options);
+    const free_station_result r = solve_free_station(sights, 0.0, g.params, sigma, options).value();
     benchmark::DoNotOptimize(r.setup);
   }
   report_allocations(state, before);

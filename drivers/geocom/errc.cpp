@@ -273,6 +273,10 @@ class rc_category_impl final : public boost::system::error_category {
     if (e == nullptr) return "GeoCOM return code " + std::to_string(rc);
     return std::string(e->name) + ": " + e->message;
   }
+  boost::system::error_condition default_error_condition(int rc) const noexcept override {
+    if (rc == 0) return {0, drivers::instrument_category()};
+    return drivers::make_error_condition(rc_condition(rc));
+  }
 };
 
 class client_category_impl final : public boost::system::error_category {
@@ -311,6 +315,9 @@ class client_category_impl final : public boost::system::error_category {
     }
     return "geocom client error " + std::to_string(code);
   }
+  boost::system::error_condition default_error_condition(int code) const noexcept override {
+    return drivers::make_error_condition(client_condition(static_cast<client_errc>(code)));
+  }
 };
 
 #pragma GCC diagnostic pop
@@ -344,6 +351,82 @@ severity rc_severity(int rc) noexcept {
   if (rc == 0) return severity::ok;
   const rc_entry* e = find_rc(rc);
   return e == nullptr ? severity::error : e->level;
+}
+
+drivers::instrument_condition rc_condition(int rc) noexcept {
+  using c = drivers::instrument_condition;
+  switch (static_cast<errc>(rc)) {
+    case errc::shut_down:
+    case errc::com_cant_send:
+    case errc::com_cant_recv:
+    case errc::com_unknown_port:
+    case errc::com_connect_failed:
+    case errc::com_port_not_available:
+    case errc::com_port_not_open:
+    case errc::com_no_partner:
+    case errc::com_ero_not_started:
+    case errc::com_srvr_is_sleeping:
+    case errc::com_srvr_is_off:
+      return c::link_lost;
+    case errc::time_out:
+    case errc::com_timedout:
+      return c::timeout;
+    case errc::sysbusy:
+    case errc::ata_not_ready:
+    case errc::ata_ps_not_ready:
+    case errc::edm_busy:
+    case errc::tmc_busy:
+    case errc::mot_busy:
+      return c::busy;
+    // GRC_AUT_TIMEOUT is the ATR's own: the position was not reached, the prism not found in time.
+    case errc::aut_timeout:
+    case errc::aut_no_target:
+    case errc::aut_no_lock:
+    case errc::aut_accuracy:
+    case errc::ata_no_result:
+    case errc::ata_no_targets:
+    case errc::mot_not_lock:
+      return c::no_target;
+    case errc::aut_multiple_targets:
+    case errc::ata_several_targets:
+      return c::several_targets;
+    case errc::not_impl:
+    case errc::na:
+    case errc::com_proc_unavail:
+    case errc::edm_dev_not_installed:
+    case errc::edm_srl_not_available:
+    case errc::bmm_not_installed:
+    case errc::aut_not_enabled:
+    case errc::kdm_not_available:
+      return c::not_available;
+    case errc::ivparam:
+    case errc::instrument_tilt:
+    case errc::overflow:
+    case errc::ang_out_of_range:
+    case errc::edm_distrange_err:
+    case errc::aut_no_working_area:
+      return c::out_of_range;
+    default:
+      return c::instrument_fault;
+  }
+}
+
+drivers::instrument_condition client_condition(client_errc code) noexcept {
+  using c = drivers::instrument_condition;
+  switch (code) {
+    case client_errc::timeout:
+      return c::timeout;
+    case client_errc::link_down:
+    case client_errc::not_connected:
+    case client_errc::connect_failed:
+      return c::link_lost;
+    case client_errc::busy:
+      return c::busy;
+    case client_errc::unknown_rpc:
+      return c::not_available;
+    default:
+      return c::instrument_fault;
+  }
 }
 
 bool rc_known(int rc) noexcept {

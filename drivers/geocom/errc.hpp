@@ -2,6 +2,7 @@
 #pragma once
 
 #include "drivers/instrument.hpp"
+#include "drivers/instrument_error.hpp"
 
 #include <boost/system/error_code.hpp>
 
@@ -273,6 +274,13 @@ enum class client_errc : int {
 
 const boost::system::error_category& client_category() noexcept;
 boost::system::error_code make_error_code(client_errc code) noexcept;
+
+// What a return code or a client code means to anyone above the driver: each category's
+// default_error_condition() maps through these, so `ec == drivers::instrument_condition::busy`
+// holds for GRC_TMC_BUSY as for GRC_MOT_BUSY. Codes not listed in docs/geocom.md ("Error
+// conditions") are instrument faults.
+drivers::instrument_condition rc_condition(int rc) noexcept;
+drivers::instrument_condition client_condition(client_errc code) noexcept;
 
 }  // namespace gyrorts::geocom
 

@@ -203,8 +203,7 @@ asio::awaitable<result<drivers::measurement>> geocom_instrument::measure() {
   m.cross_incline = full->cross_incline;
   m.length_incline = full->length_incline;
   m.received_at = answered->received_at;
-  m.rc = full->rc;
-  m.rc_severity = rc_severity(full->rc);
+  m.warning = rc_severity(full->rc) == drivers::severity::warning;
   if (rc_angles_only(full->rc)) {
     // Angles only: no distance, and its time stamp means nothing.
     m.measured_at = times_.without_instrument_time(m.received_at);

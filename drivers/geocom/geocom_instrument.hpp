@@ -14,7 +14,7 @@ namespace gyrorts::geocom {
 
 // Every operation is a short sequence of RPCs (see docs/geocom.md, "Operations"). Run its
 // coroutines on executor() (the client's strand). Warnings (rc severity warning) do not fail an
-// operation; measure() reports them in measurement::rc and rc_severity. Search windows are given
+// operation; measure() reports them in measurement::warning. Search windows are given
 // as half-widths; GeoCOM's search ranges are full widths, so they are sent doubled.
 class geocom_instrument final : public drivers::instrument {
  public:

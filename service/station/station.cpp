@@ -1,7 +1,7 @@
 // station.cpp: the station core: instructions, transitions, events, and the automatic mode.
 #include "service/station/station.hpp"
 
-#include "drivers/geocom/errc.hpp"
+#include "drivers/instrument_error.hpp"
 #include "geo/angles.hpp"
 #include "service/station/automatic_mode.hpp"
 
@@ -271,12 +271,7 @@ void station::on_entered() {
 }
 
 bool station::is_link_error(const boost::system::error_code& ec) const {
-  if (ec.category() == geocom::client_category()) {
-    const auto c = static_cast<geocom::client_errc>(ec.value());
-    return c == geocom::client_errc::link_down || c == geocom::client_errc::not_connected ||
-           c == geocom::client_errc::connect_failed || c == geocom::client_errc::timeout;
-  }
-  return !instrument_->is_connected();
+  return drivers::is_link_failure(ec) || !instrument_->is_connected();
 }
 
 void station::fail_job(std::uint64_t generation, const boost::system::error_code& ec,

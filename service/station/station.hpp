@@ -122,7 +122,6 @@ class station : public std::enable_shared_from_this<station> {
   boost::asio::awaitable<drivers::result<drivers::measurement>> search_and_measure(
       double hz, double v, double window,
       std::optional<std::pair<double, double>> range = std::nullopt);
-  double expected_height(const target_config& target) const;
   bool instrument_restarted(std::uint64_t generation);
   void publish_fix(const drivers::measurement& m, const target_config& target,
                    const geo::polar_fix& pf);

@@ -200,8 +200,19 @@ asio::awaitable<void> station::register_job(std::uint64_t g) {
   }
   geo::free_station_options options;
   options.gyro_omega = *omega_gyro_;
-  const auto solution =
+  const auto solved =
       geo::solve_free_station(sights_, config_.instrument_height, site_.reduction, sigma, options);
+  if (!solved) {
+    // The sights do not determine a station (two control points on one mark, say): start the
+    // set-up's sights afresh, so that the next attempt does not solve the same ones again.
+    ++control_point_failures_;
+    sights_.clear();
+    next_control_point_ = 0;
+    respond(g, station_event_kind::register_failed,
+            "free station refused: " + solved.error().message());
+    co_return;
+  }
+  const auto& solution = *solved;
   nlohmann::json residuals = nlohmann::json::array();
   for (const auto& r : solution.residuals)
     residuals.push_back({{"id", r.id},

@@ -1,11 +1,11 @@
 // station_tracking.cpp: the measuring stage's jobs: search a target (prediction first), track it.
 #include "service/station/station.hpp"
 
-#include "drivers/geocom/errc.hpp"
+#include "drivers/instrument_error.hpp"
 #include "geo/angles.hpp"
 #include "geo/orientation.hpp"
-#include "geo/statistics.hpp"
 #include "service/station/poll_grid.hpp"
+#include "service/station/search_plan.hpp"
 
 #include <boost/asio/redirect_error.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -22,29 +22,6 @@ namespace {
 
 double seconds_since_epoch(clock::time_point t) {
   return std::chrono::duration<double>(t.time_since_epoch()).count();
-}
-
-// The full width of the window around a prediction: the configured re-acquisition window, widened
-// to 3 sigma of the predicted horizontal position either side as seen from the station (the
-// prediction's uncertainty grows while the prism is hidden), at most the configured search window.
-double prediction_window(const geo::kalman_state& predicted, const geo::grid_point& station,
-                         double reacquire_window, double search_window) {
-  const double major =
-      geo::error_ellipse_of(predicted.covariance.topLeftCorner<2, 2>()).major;  // 1 sigma, m
-  const double distance = std::hypot(predicted.position.northing - station.northing,
-                                     predicted.position.easting - station.easting);
-  if (distance <= 0.0) return std::max(reacquire_window, search_window);
-  const double widened = 2.0 * std::atan2(3.0 * major, distance);
-  return std::clamp(widened, reacquire_window, std::max(reacquire_window, search_window));
-}
-
-// The instrument reports a lost prism (not a link or protocol problem).
-bool is_lost_prism(const boost::system::error_code& ec) {
-  if (ec.category() != geocom::rc_category()) return false;
-  const auto rc = static_cast<geocom::errc>(ec.value());
-  return rc == geocom::errc::aut_no_target || rc == geocom::errc::aut_no_lock ||
-         rc == geocom::errc::aut_multiple_targets || rc == geocom::errc::aut_accuracy ||
-         rc == geocom::errc::aut_timeout;
 }
 
 }  // namespace
@@ -96,47 +73,19 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
     co_return;
   }
 
-  struct attempt {
-    double hz, v, window;
-    const char* what;
-    std::optional<std::pair<double, double>> range;
-  };
-  std::vector<attempt> attempts;
   const bool reacquire = reacquiring_;
   reacquiring_ = false;
-  // A lost prism is first looked for where the Kalman filter predicts it, while the prediction is
-  // recent enough to mean something (the shearer keeps its speed for tens of seconds).
-  const double now_s = seconds_since_epoch(clock::now());
-  if (auto it = filters_.find(id);
-      it != filters_.end() && it->second.initialised() && now_s - it->second.state().t < 180.0) {
-    const auto p =
-        it->second.predicted_direction(setup, now_s, target->reflector_height, site_.reduction);
-    attempts.push_back({p.hz, p.v,
-                        prediction_window(it->second.state_at(now_s), setup.station,
-                                          geo::deg_to_rad(config_.reacquire_window_deg),
-                                          geo::deg_to_rad(config_.search_window_deg)),
-                        "prediction", std::nullopt});
-  }
-  const auto expected =
-      expect_sight(setup.station, config_.instrument_height, target_expected_position(*target),
-                   target->reflector_height, setup.omega);
-  attempts.push_back({expected.hz, expected.v, geo::deg_to_rad(config_.search_window_deg),
-                      "configured window", std::nullopt});
-  // Last, the whole corridor as seen from the station.
-  const auto& r = target->region;
-  const auto a = expect_sight(setup.station, config_.instrument_height,
-                              {r.from_northing, r.from_easting, expected_height(*target)},
-                              target->reflector_height, setup.omega);
-  const auto b = expect_sight(setup.station, config_.instrument_height,
-                              {r.to_northing, r.to_easting, expected_height(*target)},
-                              target->reflector_height, setup.omega);
-  const double half_span = 0.5 * std::abs(geo::angle_difference(a.hz, b.hz));
-  const double mid = geo::normalize_2pi(b.hz + 0.5 * geo::angle_difference(a.hz, b.hz));
-  const double near =
-      std::max(0.0, std::min(a.horizontal, b.horizontal) - r.half_width - config_.approx_tolerance);
-  const double far = std::max(a.horizontal, b.horizontal) + r.half_width + config_.approx_tolerance;
-  attempts.push_back({mid, expected.v, 2.0 * half_span + geo::deg_to_rad(config_.search_window_deg),
-                      "corridor", std::pair{near, far}});
+  search_inputs plan_in;
+  plan_in.setup = setup;
+  plan_in.instrument_height = config_.instrument_height;
+  plan_in.target = target;
+  plan_in.reduction = site_.reduction;
+  plan_in.search_window = geo::deg_to_rad(config_.search_window_deg);
+  plan_in.reacquire_window = geo::deg_to_rad(config_.reacquire_window_deg);
+  plan_in.approx_tolerance = config_.approx_tolerance;
+  if (const auto it = filters_.find(id); it != filters_.end()) plan_in.filter = &it->second;
+  plan_in.now_s = seconds_since_epoch(clock::now());
+  const auto attempts = plan_target_search(plan_in);
 
   std::string last_reason = "nothing found";
   for (std::size_t i = 0; i < attempts.size(); ++i) {
@@ -170,10 +119,6 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   ++target_failures_;
   respond(g, reacquire ? station_event_kind::gave_up : station_event_kind::not_found,
           id + ": " + last_reason);
-}
-
-double station::expected_height(const target_config& target) const {
-  return target_expected_position(target).height;
 }
 
 asio::awaitable<void> station::track_job(std::uint64_t g) {
@@ -221,7 +166,7 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
         fail_job(g, m.error(), station_event_kind::lost, "tracking " + id);
         co_return;
       }
-      if (is_lost_prism(m.error()) || ++misses >= 3) {
+      if (drivers::is_lost_prism(m.error()) || ++misses >= 3) {
         lost_reason = id + ": " + m.error().message();
         break;
       }
@@ -286,7 +231,7 @@ void station::publish_fix(const drivers::measurement& m, const target_config& ta
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
       f.covariance[static_cast<std::size_t>(r * 3 + c)] = pf.covariance(r, c);
-  if (m.rc_severity == drivers::severity::warning) f.quality |= quality_rc_warning;
+  if (m.warning) f.quality |= quality_rc_warning;
   auto it = filters_.find(target.id);
   if (it == filters_.end()) {
     geo::kalman_params params;

@@ -127,6 +127,14 @@ TEST(error_mapping, every_service_code_and_other_categories) {
   EXPECT_EQ(
       to_http(service::failure{geocom::make_error_code(geocom::client_errc::link_down)}).status,
       503u);
+  // By condition: a busy instrument is unavailable for now, not an instrument error.
+  EXPECT_EQ(to_http(service::failure{geocom::make_error_code(geocom::errc::tmc_busy)}).status,
+            503u);
+  const auto said = to_http(
+      service::failure{geocom::make_error_code(geocom::errc::aut_no_target), "searching face-1"});
+  EXPECT_EQ(said.code, "instrument_error");
+  EXPECT_NE(said.message.find("GRC_AUT_NO_TARGET"), std::string::npos) << said.message;
+  EXPECT_NE(said.message.find("searching face-1"), std::string::npos) << said.message;
   EXPECT_EQ(to_http(service::failure{make_error_code(boost::asio::error::timed_out)}).status, 504u);
   EXPECT_EQ(to_http(service::failure{make_error_code(boost::system::errc::io_error)}).status, 500u);
   EXPECT_EQ(error_body("c", "m"), (nlohmann::json{{"error", {{"code", "c"}, {"message", "m"}}}}));

@@ -197,7 +197,7 @@ TEST(GeocomInstrument, MeasureMapsInstrumentTime) {
     EXPECT_EQ(fresh->v, 1.5);
     EXPECT_EQ(fresh->slope, 76.588);
     EXPECT_EQ(fresh->cross_incline, 0.0001);
-    EXPECT_EQ(fresh->rc_severity, drivers::severity::ok);
+    EXPECT_FALSE(fresh->warning);
     // The first sample defines the offset: its epoch is its receipt minus the latency.
     EXPECT_EQ(fresh->measured_at, fresh->received_at - 2ms);
 
@@ -214,8 +214,7 @@ TEST(GeocomInstrument, MeasureMapsInstrumentTime) {
     EXPECT_TRUE(angles);
     if (!angles) co_return;
     EXPECT_FALSE(angles->slope);
-    EXPECT_EQ(angles->rc, 1285);
-    EXPECT_EQ(angles->rc_severity, drivers::severity::warning);
+    EXPECT_TRUE(angles->warning);
     EXPECT_EQ(angles->measured_at, angles->received_at - 2ms);
 
     fake.full_meas_rc = 1288;  // angles only, not fully corrected: no distance either
@@ -223,7 +222,7 @@ TEST(GeocomInstrument, MeasureMapsInstrumentTime) {
     EXPECT_TRUE(not_corrected);
     if (!not_corrected) co_return;
     EXPECT_FALSE(not_corrected->slope);
-    EXPECT_EQ(not_corrected->rc_severity, drivers::severity::warning);
+    EXPECT_TRUE(not_corrected->warning);
 
     fake.full_meas_rc = 1284;  // accuracy not guaranteed: the distance is still there
     auto unguaranteed = co_await inst.measure();

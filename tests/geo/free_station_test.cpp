@@ -46,8 +46,10 @@ TEST(FreeStation, RecoversTheStationFromNoiseFreeData) {
     for (const std::size_t n : {std::size_t{2}, std::size_t{3}}) {
       free_station_options options;
       if (with_gyro) options.gyro_omega = g.omega;
-      const free_station_result r = solve_free_station(
-          std::span(g.sights).first(n), g.instrument_height, g.params, sigma, options);
+      const free_station_result r =
+          solve_free_station(std::span(g.sights).first(n), g.instrument_height, g.params, sigma,
+                             options)
+              .value();
       EXPECT_LT(std::abs(r.setup.station.northing - g.station.northing), 1e-4);
       EXPECT_LT(std::abs(r.setup.station.easting - g.station.easting), 1e-4);
       EXPECT_LT(std::abs(r.setup.station.height - g.station.height), 1e-4);
@@ -72,7 +74,7 @@ TEST(FreeStation, FlagsAControlPointShiftedBy5cm) {
       free_station_options options;
       options.gyro_omega = g.omega;
       const free_station_result r =
-          solve_free_station(g.sights, g.instrument_height, g.params, sigma, options);
+          solve_free_station(g.sights, g.instrument_height, g.params, sigma, options).value();
       ASSERT_TRUE(r.suspect.has_value()) << bad << " " << direction;
       EXPECT_EQ(*r.suspect, g.sights[bad].id) << "shift towards " << direction;
       EXPECT_TRUE(r.residuals[bad].failed);
@@ -97,7 +99,7 @@ TEST(FreeStation, OneControlPointFallsBackToTheBacksight) {
   free_station_options options;
   options.gyro_omega = g.omega;
   const auto one = std::span(g.sights).first(1);
-  const free_station_result r = solve_free_station(one, 0.0, g.params, sigma, options);
+  const free_station_result r = solve_free_station(one, 0.0, g.params, sigma, options).value();
   EXPECT_TRUE(r.backsight_only);
   EXPECT_EQ(r.degrees_of_freedom, 0);
   const station_setup b =
@@ -105,8 +107,35 @@ TEST(FreeStation, OneControlPointFallsBackToTheBacksight) {
                       g.omega, g.params, sigma, one[0].control_point_cov);
   EXPECT_EQ(r.setup.station.northing, b.station.northing);
   EXPECT_EQ(r.setup.covariance, b.covariance);
-  EXPECT_THROW((void)solve_free_station(one, 0.0, g.params, sigma, {}), std::invalid_argument);
-  EXPECT_THROW((void)solve_free_station({}, 0.0, g.params, sigma, options), std::invalid_argument);
+  EXPECT_EQ(solve_free_station(one, 0.0, g.params, sigma, {}).error(), errc::needs_gyro_omega);
+  EXPECT_EQ(solve_free_station({}, 0.0, g.params, sigma, options).error(), errc::no_sights);
+}
+
+// Sights that do not determine a station are refused with the reason, never thrown: two sights to
+// one and the same point (two ids, one mark), and a control point where the station stands.
+TEST(FreeStation, DegenerateSightsAreRefusedWithTheReason) {
+  const layout g;
+  const sigma_model sigma;
+  std::vector<control_sight> same = {g.sights[0], g.sights[0]};
+  same[1].id = "twin";
+  const auto twins = solve_free_station(same, 0.0, g.params, sigma, {});
+  ASSERT_FALSE(twins);
+  EXPECT_EQ(twins.error(), errc::points_too_close);
+  EXPECT_EQ(&twins.error().category(), &geo_category());
+  EXPECT_FALSE(twins.error().message().empty());
+
+  // A second sight of zero length: the control point is the station's own mark. With the gyro the
+  // start values are good, and the model meets the point at the station.
+  std::vector<control_sight> at_station = {g.sights[0], g.sights[1]};
+  at_station[1].control_point = g.station;
+  at_station[1].observation.slope = 0.0;
+  free_station_options options;
+  options.gyro_omega = g.omega;
+  const auto zero = solve_free_station(at_station, g.instrument_height, g.params, sigma, options);
+  ASSERT_FALSE(zero);
+  EXPECT_TRUE(zero.error() == errc::control_point_at_station ||
+              zero.error() == errc::points_too_close)
+      << zero.error().message();
 }
 
 TEST(FreeStation, CovarianceAndSigma0AgreeWithMonteCarlo) {
@@ -134,7 +163,7 @@ TEST(FreeStation, CovarianceAndSigma0AgreeWithMonteCarlo) {
     }
     free_station_options options;
     options.gyro_omega = g.omega + sigma.gyro * unit(rng);
-    const free_station_result r = solve_free_station(noisy, 0.0, g.params, sigma, options);
+    const free_station_result r = solve_free_station(noisy, 0.0, g.params, sigma, options).value();
     const Eigen::Vector4d e(
         r.setup.station.northing - g.station.northing, r.setup.station.easting - g.station.easting,
         r.setup.station.height - g.station.height, angle_difference(r.setup.omega, g.omega));

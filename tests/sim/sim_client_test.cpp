@@ -236,7 +236,7 @@ TEST(SimClient, DemoShearerLockedAndTracked) {
   for (int k = 0; k < 300; ++k) {
     const auto m = c(c.instrument.measure());
     ASSERT_TRUE(m) << m.error().message();
-    ASSERT_EQ(m->rc, 0) << k;
+    ASSERT_FALSE(m->warning) << k;
     ASSERT_TRUE(m->slope);
   }
   EXPECT_TRUE(c(c.instrument.lock_status()).value());
@@ -255,7 +255,7 @@ TEST(SimClient, DemoShearerLockedAndTracked) {
     if (!m->slope) lost = *m;
   }
   ASSERT_TRUE(lost);
-  EXPECT_EQ(lost->rc, 1285);  // angles only: no prism in the beam
+  EXPECT_TRUE(lost->warning);  // angles only (GRC_TMC_ANGLE_OK): no prism in the beam
   EXPECT_FALSE(c(c.instrument.lock_status()).value());
   EXPECT_EQ(sim.stop(SIGINT), 0);
 

@@ -1,0 +1,54 @@
+// station_rig.hpp: a real service::station on an io_context, driven over a scripted instrument.
+#pragma once
+
+#include "service/station/station.hpp"
+#include "tests/service/scripted_instrument.hpp"
+
+#include <boost/asio/io_context.hpp>
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gyrorts::test {
+
+// A face 40..100 m north of a station hung at (5000, 3000, -300); the circle's zero points 30 deg
+// east of grid north. Control points CP1 (south-west) and CP2 (south-east); the shearer's prism
+// "face-1" runs along a corridor 40 m north.
+struct station_rig {
+  boost::asio::io_context io;
+  std::shared_ptr<instrument_script> script = std::make_shared<instrument_script>();
+  service::station_config config;
+  std::shared_ptr<service::catalogue> items = std::make_shared<service::catalogue>();
+  std::shared_ptr<service::station> station;
+  std::vector<service::station_event> events;
+  std::vector<service::fix> fixes;
+  std::vector<service::setup_record> setups;
+
+  station_rig();
+  // Makes the station from `config`, `items` and `script` (change them first) and starts it.
+  void start();
+  ~station_rig();
+
+  service::station_state state() const;
+  // Runs the io_context until `done` holds or `limit` of wall time passed; returns `done()`.
+  bool run_until(const std::function<bool()>& done,
+                 std::chrono::milliseconds limit = std::chrono::milliseconds(5000));
+  bool reach(service::station_state s,
+             std::chrono::milliseconds limit = std::chrono::milliseconds(5000));
+  // An instruction as the API gives it (role operator); the station's answer.
+  service::result<std::string> command(const std::string& name,
+                                       std::optional<std::string> target = std::nullopt);
+  // The state changes so far as "from -event-> to" lines ("event" is the reason's first word).
+  std::vector<std::string> transitions() const;
+  bool saw_transition(const std::string& from, const std::string& to) const;
+  const service::station_event* last_change_to(const std::string& state) const;
+  void shutdown();
+
+ private:
+  bool stopped_ = false;
+};
+
+}  // namespace gyrorts::test
