@@ -8,6 +8,7 @@ target_sources(gyrorts_drivers PRIVATE
   rpc_aut.cpp
   rpc_bap_mot.cpp
   rpc_vendor.cpp
+  transaction.cpp
   client.cpp
   geocom_instrument.cpp
 )

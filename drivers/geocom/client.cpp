@@ -46,7 +46,7 @@ struct release_guard {
 geocom_client::geocom_client(asio::any_io_executor executor, config settings)
     : strand_(asio::make_strand(std::move(executor))),
       config_(std::move(settings)),
-      framer_(config_.max_line) {}
+      core_(config_.crc, config_.max_line) {}
 
 geocom_client::~geocom_client() {
   close();
@@ -79,8 +79,7 @@ void geocom_client::close() noexcept {
     tcp_->close(ignored);
   }
   if (serial_ && serial_->is_open()) serial_->close(ignored);
-  framer_.reset();
-  stale_outstanding_ = 0;
+  core_.link_lost();
 }
 
 asio::awaitable<result<void>> geocom_client::connect() {
@@ -152,7 +151,7 @@ asio::awaitable<result<void>> geocom_client::do_reconnect() {
   co_return last;
 }
 
-asio::awaitable<void> geocom_client::read_into_framer() {
+asio::awaitable<void> geocom_client::read_into_buffer() {
   std::tuple<boost::system::error_code, std::size_t> outcome;
   if (tcp_ && tcp_->is_open()) {
     outcome = co_await tcp_->async_read_some(asio::buffer(buffer_), use_tuple);
@@ -162,10 +161,7 @@ asio::awaitable<void> geocom_client::read_into_framer() {
     outcome = {asio::error::not_connected, 0};
   }
   const auto& [ec, n] = outcome;
-  if (n > 0) {
-    framer_.feed(std::string_view(buffer_.data(), n));
-    last_receipt_ = drivers::clock::now();
-  }
+  if (n > 0) last_receipt_ = drivers::clock::now();
   bytes_read_ = n;
   read_error_ = ec;
 }
@@ -174,7 +170,7 @@ asio::awaitable<result<void>> geocom_client::fill(std::chrono::steady_clock::tim
   asio::steady_timer timer(strand_, deadline);
   bytes_read_ = 0;
   read_error_ = {};
-  auto outcome = co_await (read_into_framer() || timer.async_wait(use_tuple));
+  auto outcome = co_await (read_into_buffer() || timer.async_wait(use_tuple));
   if (bytes_read_ > 0) co_return result<void>{};  // kept even if the deadline fired as well
   if (outcome.index() == 1) co_return make_error_code(client_errc::timeout);
   if (read_error_) co_return make_error_code(client_errc::link_down);
@@ -207,40 +203,6 @@ asio::awaitable<result<void>> geocom_client::write_all(
   co_return result<void>{};
 }
 
-std::optional<reply> geocom_client::take_reply(std::uint16_t trid) {
-  while (auto line = framer_.next()) {
-    if (!*line) {
-      ++lines_rejected_;
-      continue;
-    }
-    auto parsed = parse_reply(**line);
-    if (!parsed) {
-      ++lines_rejected_;
-      continue;
-    }
-    const bool ours = parsed->trid ? *parsed->trid == trid : stale_outstanding_ == 0;
-    if (!ours) {
-      ++stale_discarded_;
-      if (stale_outstanding_ > 0) --stale_outstanding_;
-      continue;
-    }
-    return std::move(*parsed);
-  }
-  return std::nullopt;
-}
-
-void geocom_client::drop_buffered_lines() {
-  // Complete lines buffered before a request is sent answer earlier requests.
-  while (auto line = framer_.next()) {
-    if (*line) {
-      ++stale_discarded_;
-      if (stale_outstanding_ > 0) --stale_outstanding_;
-    } else {
-      ++lines_rejected_;
-    }
-  }
-}
-
 asio::awaitable<result<timed_reply>> geocom_client::call(request message,
                                                          std::chrono::milliseconds timeout) {
   co_await acquire();
@@ -252,22 +214,21 @@ asio::awaitable<result<timed_reply>> geocom_client::call(request message,
     auto opened = co_await do_reconnect();
     if (!opened) co_return opened.error();
   }
-  trid_ = trid_ >= max_trid ? std::uint16_t{0} : static_cast<std::uint16_t>(trid_ + 1);
-  message.trid = trid_;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  drop_buffered_lines();
-  auto written = co_await write_all(encode_request(message, config_.crc), deadline);
+  auto written = co_await write_all(core_.start(std::move(message)), deadline);
   if (!written) co_return written.error();
   while (true) {
-    if (auto found = take_reply(trid_)) co_return timed_reply{std::move(*found), last_receipt_};
     auto filled = co_await fill(deadline);
     if (!filled) {
       if (filled.error() == client_errc::timeout) {
-        ++stale_outstanding_;  // its reply may still come: it will be discarded
+        core_.timed_out();  // its reply may still come: it will be discarded
       } else {
         close();
       }
       co_return filled.error();
+    }
+    if (auto found = core_.feed(std::string_view(buffer_.data(), bytes_read_))) {
+      co_return timed_reply{std::move(*found), last_receipt_};
     }
   }
 }

@@ -3,6 +3,7 @@
 
 #include "drivers/geocom/codec.hpp"
 #include "drivers/geocom/config.hpp"
+#include "drivers/geocom/transaction.hpp"
 
 #include <boost/asio/any_io_executor.hpp>
 #include <boost/asio/awaitable.hpp>
@@ -57,13 +58,11 @@ class geocom_client {
   boost::asio::awaitable<result<timed_reply>> call(request message,
                                                    std::chrono::milliseconds timeout);
 
-  std::uint64_t stale_discarded() const noexcept { return stale_discarded_; }
-  std::uint64_t lines_rejected() const noexcept { return lines_rejected_; }
-  std::uint16_t last_trid() const noexcept { return trid_; }
+  std::uint64_t stale_discarded() const noexcept { return core_.stale_discarded(); }
+  std::uint64_t lines_rejected() const noexcept { return core_.lines_rejected(); }
+  std::uint16_t last_trid() const noexcept { return core_.last_trid(); }
   // The transaction id the next call uses (0..32767), e.g. to continue another session's count.
-  void set_next_trid(std::uint16_t trid) noexcept {
-    trid_ = trid == 0 ? max_trid : static_cast<std::uint16_t>(std::min(trid, max_trid) - 1);
-  }
+  void set_next_trid(std::uint16_t trid) noexcept { core_.set_next_trid(trid); }
 
  private:
   boost::asio::awaitable<void> acquire();
@@ -71,20 +70,17 @@ class geocom_client {
   boost::asio::awaitable<result<void>> do_connect();
   boost::asio::awaitable<result<void>> do_reconnect();
   result<void> open_serial();
-  // Reads once into the framer; the read's bytes are kept even when the deadline won the race.
-  boost::asio::awaitable<void> read_into_framer();
+  // Reads once into buffer_; the read's bytes are kept even when the deadline won the race.
+  boost::asio::awaitable<void> read_into_buffer();
   boost::asio::awaitable<result<void>> fill(std::chrono::steady_clock::time_point deadline);
   boost::asio::awaitable<result<void>> write_all(std::string bytes,
                                                  std::chrono::steady_clock::time_point deadline);
-  // The first framed reply with `trid`; lines of other transactions and bad lines are dropped.
-  std::optional<reply> take_reply(std::uint16_t trid);
-  void drop_buffered_lines();
 
   executor_type strand_;
   config config_;
   std::unique_ptr<boost::asio::ip::tcp::socket> tcp_;
   std::unique_ptr<boost::asio::serial_port> serial_;
-  line_framer framer_;
+  transaction_core core_;  // trids, framing, stale replies: everything but the I/O
   std::array<char, 4096> buffer_{};
   std::size_t bytes_read_ = 0;
   boost::system::error_code read_error_;
@@ -92,11 +88,6 @@ class geocom_client {
 
   bool busy_ = false;
   std::list<std::shared_ptr<boost::asio::steady_timer>> waiters_;
-
-  std::uint16_t trid_ = max_trid;        // the first call uses 0
-  std::uint32_t stale_outstanding_ = 0;  // timed-out calls whose reply may still arrive
-  std::uint64_t stale_discarded_ = 0;
-  std::uint64_t lines_rejected_ = 0;
 };
 
 }  // namespace gyrorts::geocom
