@@ -9,6 +9,7 @@ target_sources(gyrorts_drivers PRIVATE
   rpc_bap_mot.cpp
   rpc_vendor.cpp
   transaction.cpp
+  link.cpp
   client.cpp
   geocom_instrument.cpp
 )

@@ -1,44 +1,60 @@
-// client.cpp: the GeoCOM client's coroutines: connect, reconnect with backoff, call with timeout.
+// client.cpp: the GeoCOM client's I/O loop: connect, reconnect with backoff, call with timeout.
 #include "drivers/geocom/client.hpp"
 
 #include "drivers/use_tuple.hpp"
 
-#include <boost/asio/connect.hpp>
-#include <boost/asio/experimental/awaitable_operators.hpp>
+#include <boost/asio/deferred.hpp>
+#include <boost/asio/experimental/parallel_group.hpp>
 #include <boost/asio/this_coro.hpp>
 #include <boost/asio/use_awaitable.hpp>
 #include <boost/asio/write.hpp>
 
 #include <algorithm>
-#include <functional>
+#include <array>
 #include <string>
-#include <tuple>
-#include <variant>
+#include <string_view>
+#include <utility>
 
 namespace gyrorts::geocom {
 namespace asio = boost::asio;
-using namespace asio::experimental::awaitable_operators;
-using tcp = asio::ip::tcp;
+using std::chrono::steady_clock;
 
 namespace {
 
 using drivers::use_tuple;
 
-asio::awaitable<boost::system::error_code> resolve_and_connect(tcp::socket& socket,
-                                                               std::string host,
-                                                               std::uint16_t port) {
-  tcp::resolver resolver(co_await asio::this_coro::executor);
-  auto [resolve_error, endpoints] =
-      co_await resolver.async_resolve(host, std::to_string(port), use_tuple);
-  if (resolve_error) co_return resolve_error;
-  auto [connect_error, endpoint] = co_await asio::async_connect(socket, endpoints, use_tuple);
-  (void)endpoint;
-  co_return connect_error;
+// What one read or write had done when it or the deadline finished first.
+struct io_outcome {
+  boost::system::error_code error;
+  std::size_t bytes = 0;
+  bool expired = false;  // the deadline came first
+};
+
+// Runs `operation` (a deferred read or write) against `deadline`. A parallel group reports the
+// results of both operations, where `operation || timer` keeps only the winner's: so the bytes of
+// a read that completed in the same instant as the deadline are handed over, never lost.
+template <class Operation>
+asio::awaitable<io_outcome> before(Operation operation, steady_clock::time_point deadline) {
+  asio::steady_timer timer(co_await asio::this_coro::executor, deadline);
+  auto [order, error, bytes, timer_error] =
+      co_await asio::experimental::make_parallel_group(std::move(operation),
+                                                       timer.async_wait(asio::deferred))
+          .async_wait(asio::experimental::wait_for_one(), asio::use_awaitable);
+  (void)timer_error;
+  co_return io_outcome{error, bytes, order[0] == 1};
 }
 
-struct release_guard {
-  std::function<void()> release;
-  ~release_guard() { release(); }
+// Gives the turn back when the call, connect or reconnect holding it ends, however it ends.
+template <class Release>
+class turn_guard {
+ public:
+  explicit turn_guard(Release release) : release_(std::move(release)) {}
+  turn_guard(const turn_guard&) = delete;
+  turn_guard& operator=(const turn_guard&) = delete;
+  ~turn_guard() { release_(); }
+
+ private:
+  Release release_;
 };
 
 }  // namespace
@@ -46,92 +62,54 @@ struct release_guard {
 geocom_client::geocom_client(asio::any_io_executor executor, config settings)
     : strand_(asio::make_strand(std::move(executor))),
       config_(std::move(settings)),
-      core_(config_.crc, config_.max_line) {}
+      link_(strand_),
+      core_(config_.crc, config_.max_line),
+      turn_(strand_, 1) {
+  release();  // the token starts in the channel
+}
 
 geocom_client::~geocom_client() {
   close();
 }
 
-asio::awaitable<void> geocom_client::acquire() {
-  while (busy_) {
-    auto waiter =
-        std::make_shared<asio::steady_timer>(strand_, asio::steady_timer::time_point::max());
-    waiters_.push_back(waiter);
-    co_await waiter->async_wait(use_tuple);  // woken by release() cancelling the wait
-  }
-  busy_ = true;
+// One in flight: the turn is a token in an Asio channel of capacity 1. acquire() receives it
+// (waiting, in the order of arrival, while another coroutine holds it) and release() sends it
+// back, which hands it straight to the next waiter. The channel is Asio's own queue of waiting
+// operations, with per-operation cancellation and completions posted on the waiter's executor,
+// so no list of waiters is kept here and nothing is woken just to wait again.
+asio::awaitable<boost::system::error_code> geocom_client::acquire() {
+  auto [ec] = co_await turn_.async_receive(use_tuple);
+  co_return ec;
 }
 
 void geocom_client::release() noexcept {
-  busy_ = false;
-  for (auto& waiter : waiters_) waiter->cancel();
-  waiters_.clear();
+  (void)turn_.try_send(boost::system::error_code{});
 }
 
 bool geocom_client::is_open() const noexcept {
-  return (tcp_ && tcp_->is_open()) || (serial_ && serial_->is_open());
+  return link_.is_open();
 }
 
 void geocom_client::close() noexcept {
-  boost::system::error_code ignored;
-  if (tcp_ && tcp_->is_open()) {
-    tcp_->shutdown(tcp::socket::shutdown_both, ignored);
-    tcp_->close(ignored);
-  }
-  if (serial_ && serial_->is_open()) serial_->close(ignored);
+  link_.close();
   core_.link_lost();
 }
 
 asio::awaitable<result<void>> geocom_client::connect() {
-  co_await acquire();
-  release_guard guard{[this] {
-    release();
-  }};
+  if (auto refused = co_await acquire()) co_return refused;
+  turn_guard guard([this] { release(); });
   co_return co_await do_connect();
 }
 
 asio::awaitable<result<void>> geocom_client::reconnect() {
-  co_await acquire();
-  release_guard guard{[this] {
-    release();
-  }};
+  if (auto refused = co_await acquire()) co_return refused;
+  turn_guard guard([this] { release(); });
   co_return co_await do_reconnect();
 }
 
 asio::awaitable<result<void>> geocom_client::do_connect() {
   close();
-  if (config_.kind == transport::serial) co_return open_serial();
-
-  auto socket = std::make_unique<tcp::socket>(strand_);
-  asio::steady_timer timer(strand_, config_.connect_timeout);
-  auto outcome = co_await (resolve_and_connect(*socket, config_.host, config_.port) ||
-                           timer.async_wait(use_tuple));
-  if (outcome.index() == 1 || std::get<0>(outcome)) {
-    co_return make_error_code(client_errc::connect_failed);
-  }
-  boost::system::error_code ignored;
-  socket->set_option(tcp::no_delay(true), ignored);
-  tcp_ = std::move(socket);
-  co_return result<void>{};
-}
-
-result<void> geocom_client::open_serial() {
-  auto port = std::make_unique<asio::serial_port>(strand_);
-  boost::system::error_code ec;
-  port->open(config_.device, ec);
-  if (ec) return make_error_code(client_errc::connect_failed);
-  using base = asio::serial_port_base;
-  const base::parity::type parity_type = config_.parity_mode == parity::odd    ? base::parity::odd
-                                         : config_.parity_mode == parity::even ? base::parity::even
-                                                                               : base::parity::none;
-  port->set_option(base::baud_rate(config_.baud), ec);
-  if (!ec) port->set_option(base::parity(parity_type), ec);
-  if (!ec) port->set_option(base::character_size(8), ec);
-  if (!ec) port->set_option(base::stop_bits(base::stop_bits::one), ec);
-  if (!ec) port->set_option(base::flow_control(base::flow_control::none), ec);
-  if (ec) return make_error_code(client_errc::connect_failed);
-  serial_ = std::move(port);
-  return {};
+  co_return co_await link_.open(config_);
 }
 
 asio::awaitable<result<void>> geocom_client::do_reconnect() {
@@ -151,84 +129,40 @@ asio::awaitable<result<void>> geocom_client::do_reconnect() {
   co_return last;
 }
 
-asio::awaitable<void> geocom_client::read_into_buffer() {
-  std::tuple<boost::system::error_code, std::size_t> outcome;
-  if (tcp_ && tcp_->is_open()) {
-    outcome = co_await tcp_->async_read_some(asio::buffer(buffer_), use_tuple);
-  } else if (serial_ && serial_->is_open()) {
-    outcome = co_await serial_->async_read_some(asio::buffer(buffer_), use_tuple);
-  } else {
-    outcome = {asio::error::not_connected, 0};
-  }
-  const auto& [ec, n] = outcome;
-  if (n > 0) last_receipt_ = drivers::clock::now();
-  bytes_read_ = n;
-  read_error_ = ec;
-}
-
-asio::awaitable<result<void>> geocom_client::fill(std::chrono::steady_clock::time_point deadline) {
-  asio::steady_timer timer(strand_, deadline);
-  bytes_read_ = 0;
-  read_error_ = {};
-  auto outcome = co_await (read_into_buffer() || timer.async_wait(use_tuple));
-  if (bytes_read_ > 0) co_return result<void>{};  // kept even if the deadline fired as well
-  if (outcome.index() == 1) co_return make_error_code(client_errc::timeout);
-  if (read_error_) co_return make_error_code(client_errc::link_down);
-  co_return result<void>{};
-}
-
-asio::awaitable<result<void>> geocom_client::write_all(
-    std::string bytes, std::chrono::steady_clock::time_point deadline) {
-  asio::steady_timer timer(strand_, deadline);
-  std::variant<std::tuple<boost::system::error_code, std::size_t>,
-               std::tuple<boost::system::error_code>>
-      outcome;
-  if (tcp_ && tcp_->is_open()) {
-    outcome = co_await (asio::async_write(*tcp_, asio::buffer(bytes), use_tuple) ||
-                        timer.async_wait(use_tuple));
-  } else if (serial_ && serial_->is_open()) {
-    outcome = co_await (asio::async_write(*serial_, asio::buffer(bytes), use_tuple) ||
-                        timer.async_wait(use_tuple));
-  } else {
-    co_return make_error_code(client_errc::not_connected);
-  }
-  if (outcome.index() == 1) {
-    close();  // a half-written request leaves the link in an unknown state
-    co_return make_error_code(client_errc::timeout);
-  }
-  if (std::get<0>(std::get<0>(outcome))) {
-    close();
-    co_return make_error_code(client_errc::link_down);
-  }
-  co_return result<void>{};
-}
-
 asio::awaitable<result<timed_reply>> geocom_client::call(request message,
                                                          std::chrono::milliseconds timeout) {
-  co_await acquire();
-  release_guard guard{[this] {
-    release();
-  }};
+  if (auto refused = co_await acquire()) co_return refused;
+  turn_guard guard([this] { release(); });
   if (!is_open()) {
     if (config_.reconnect_attempts <= 0) co_return make_error_code(client_errc::not_connected);
     auto opened = co_await do_reconnect();
     if (!opened) co_return opened.error();
   }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  auto written = co_await write_all(core_.start(std::move(message)), deadline);
-  if (!written) co_return written.error();
+  const auto deadline = steady_clock::now() + timeout;
+
+  const std::string bytes = core_.start(std::move(message));
+  const auto sent =
+      co_await before(asio::async_write(link_, asio::buffer(bytes), asio::deferred), deadline);
+  if (sent.expired || sent.error) {
+    close();  // a half-written request leaves the link in an unknown state
+    co_return make_error_code(sent.expired ? client_errc::timeout : client_errc::link_down);
+  }
+
+  std::array<char, 4096> buffer{};
   while (true) {
-    auto filled = co_await fill(deadline);
-    if (!filled) {
-      if (filled.error() == client_errc::timeout) {
-        core_.timed_out();  // its reply may still come: it will be discarded
-      } else {
-        close();
+    const auto got =
+        co_await before(link_.async_read_some(asio::buffer(buffer), asio::deferred), deadline);
+    if (got.bytes > 0) {  // taken even when the deadline came at the same time
+      const auto received_at = drivers::clock::now();
+      if (auto found = core_.feed(std::string_view(buffer.data(), got.bytes))) {
+        co_return timed_reply{std::move(*found), received_at};
       }
-      co_return filled.error();
-    }
-    if (auto found = core_.feed(std::string_view(buffer_.data(), bytes_read_))) {
-      co_return timed_reply{std::move(*found), last_receipt_};
+    } else if (got.expired) {
+      core_.timed_out();  // its reply may still come: it will be discarded
+      co_return make_error_code(client_errc::timeout);
+    } else if (got.error) {
+      close();
+      co_return make_error_code(client_errc::link_down);
     }
   }
 }

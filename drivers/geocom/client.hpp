@@ -3,21 +3,19 @@
 
 #include "drivers/geocom/codec.hpp"
 #include "drivers/geocom/config.hpp"
+#include "drivers/geocom/link.hpp"
 #include "drivers/geocom/transaction.hpp"
 
 #include <boost/asio/any_io_executor.hpp>
 #include <boost/asio/awaitable.hpp>
+#include <boost/asio/experimental/channel.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/serial_port.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 
-#include <algorithm>
-#include <array>
 #include <chrono>
 #include <cstdint>
-#include <list>
-#include <memory>
 #include <optional>
 
 namespace gyrorts::geocom {
@@ -30,7 +28,8 @@ struct timed_reply {
 
 // Threading: every member runs on get_executor() (a strand made from the given executor); co_spawn
 // the coroutines that use the client there. Calls from several coroutines are queued: one request
-// is in flight at a time. Failures come back as error codes (client_errc or the rc category).
+// is in flight at a time. Failures come back as error codes (client_errc or the rc category; a
+// coroutine cancelled while it waits for its turn gets the cancellation's code).
 class geocom_client {
  public:
   using executor_type = boost::asio::strand<boost::asio::any_io_executor>;
@@ -65,29 +64,20 @@ class geocom_client {
   void set_next_trid(std::uint16_t trid) noexcept { core_.set_next_trid(trid); }
 
  private:
-  boost::asio::awaitable<void> acquire();
+  // The turn to use the link (one call, connect or reconnect at a time): a token in a channel of
+  // capacity 1, see client.cpp.
+  using turn_channel = boost::asio::experimental::channel<void(boost::system::error_code)>;
+
+  boost::asio::awaitable<boost::system::error_code> acquire();
   void release() noexcept;
   boost::asio::awaitable<result<void>> do_connect();
   boost::asio::awaitable<result<void>> do_reconnect();
-  result<void> open_serial();
-  // Reads once into buffer_; the read's bytes are kept even when the deadline won the race.
-  boost::asio::awaitable<void> read_into_buffer();
-  boost::asio::awaitable<result<void>> fill(std::chrono::steady_clock::time_point deadline);
-  boost::asio::awaitable<result<void>> write_all(std::string bytes,
-                                                 std::chrono::steady_clock::time_point deadline);
 
   executor_type strand_;
   config config_;
-  std::unique_ptr<boost::asio::ip::tcp::socket> tcp_;
-  std::unique_ptr<boost::asio::serial_port> serial_;
+  link_stream link_;       // the TCP socket or the serial port
   transaction_core core_;  // trids, framing, stale replies: everything but the I/O
-  std::array<char, 4096> buffer_{};
-  std::size_t bytes_read_ = 0;
-  boost::system::error_code read_error_;
-  drivers::clock::time_point last_receipt_{};
-
-  bool busy_ = false;
-  std::list<std::shared_ptr<boost::asio::steady_timer>> waiters_;
+  turn_channel turn_;
 };
 
 }  // namespace gyrorts::geocom
