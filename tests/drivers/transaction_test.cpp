@@ -36,8 +36,8 @@ TEST(TransactionCore, RequestsAreNumberedFromZero) {
 }
 
 TEST(TransactionCore, CrcFieldWhenConfigured) {
-  // CRC-16/ARC of "%R1Q,5004,0:" is 62302, of "%R1Q,2167,1:1000,1" 39494 (computed by hand with
-  // the published algorithm; the field follows the trid).
+  // CRC-16/ARC of "%R1Q,5004,0:" is 62302, of "%R1Q,2167,1:1000,1" 39494 (worked out apart from
+  // the codec, with the published algorithm); the field follows the trid.
   transaction_core core(true);
   EXPECT_EQ(core.start(instrument_name()), "%R1Q,5004,0,62302:\r\n");
   // CRC of "%R1P,0,0:0,\"TS60\"" is 27450: a reply with the right one is accepted.
