@@ -3,20 +3,19 @@
 
 #include "drivers/geocom/codec.hpp"
 #include "drivers/geocom/config.hpp"
+#include "drivers/geocom/link.hpp"
+#include "drivers/geocom/transaction.hpp"
 
 #include <boost/asio/any_io_executor.hpp>
 #include <boost/asio/awaitable.hpp>
+#include <boost/asio/experimental/channel.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/serial_port.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 
-#include <algorithm>
-#include <array>
 #include <chrono>
 #include <cstdint>
-#include <list>
-#include <memory>
 #include <optional>
 
 namespace gyrorts::geocom {
@@ -29,7 +28,8 @@ struct timed_reply {
 
 // Threading: every member runs on get_executor() (a strand made from the given executor); co_spawn
 // the coroutines that use the client there. Calls from several coroutines are queued: one request
-// is in flight at a time. Failures come back as error codes (client_errc or the rc category).
+// is in flight at a time. Failures come back as error codes (client_errc or the rc category; a
+// coroutine cancelled while it waits for its turn gets the cancellation's code).
 class geocom_client {
  public:
   using executor_type = boost::asio::strand<boost::asio::any_io_executor>;
@@ -57,46 +57,27 @@ class geocom_client {
   boost::asio::awaitable<result<timed_reply>> call(request message,
                                                    std::chrono::milliseconds timeout);
 
-  std::uint64_t stale_discarded() const noexcept { return stale_discarded_; }
-  std::uint64_t lines_rejected() const noexcept { return lines_rejected_; }
-  std::uint16_t last_trid() const noexcept { return trid_; }
+  std::uint64_t stale_discarded() const noexcept { return core_.stale_discarded(); }
+  std::uint64_t lines_rejected() const noexcept { return core_.lines_rejected(); }
+  std::uint16_t last_trid() const noexcept { return core_.last_trid(); }
   // The transaction id the next call uses (0..32767), e.g. to continue another session's count.
-  void set_next_trid(std::uint16_t trid) noexcept {
-    trid_ = trid == 0 ? max_trid : static_cast<std::uint16_t>(std::min(trid, max_trid) - 1);
-  }
+  void set_next_trid(std::uint16_t trid) noexcept { core_.set_next_trid(trid); }
 
  private:
-  boost::asio::awaitable<void> acquire();
+  // The turn to use the link (one call, connect or reconnect at a time): a token in a channel of
+  // capacity 1, see client.cpp.
+  using turn_channel = boost::asio::experimental::channel<void(boost::system::error_code)>;
+
+  boost::asio::awaitable<boost::system::error_code> acquire();
   void release() noexcept;
   boost::asio::awaitable<result<void>> do_connect();
   boost::asio::awaitable<result<void>> do_reconnect();
-  result<void> open_serial();
-  // Reads once into the framer; the read's bytes are kept even when the deadline won the race.
-  boost::asio::awaitable<void> read_into_framer();
-  boost::asio::awaitable<result<void>> fill(std::chrono::steady_clock::time_point deadline);
-  boost::asio::awaitable<result<void>> write_all(std::string bytes,
-                                                 std::chrono::steady_clock::time_point deadline);
-  // The first framed reply with `trid`; lines of other transactions and bad lines are dropped.
-  std::optional<reply> take_reply(std::uint16_t trid);
-  void drop_buffered_lines();
 
   executor_type strand_;
   config config_;
-  std::unique_ptr<boost::asio::ip::tcp::socket> tcp_;
-  std::unique_ptr<boost::asio::serial_port> serial_;
-  line_framer framer_;
-  std::array<char, 4096> buffer_{};
-  std::size_t bytes_read_ = 0;
-  boost::system::error_code read_error_;
-  drivers::clock::time_point last_receipt_{};
-
-  bool busy_ = false;
-  std::list<std::shared_ptr<boost::asio::steady_timer>> waiters_;
-
-  std::uint16_t trid_ = max_trid;        // the first call uses 0
-  std::uint32_t stale_outstanding_ = 0;  // timed-out calls whose reply may still arrive
-  std::uint64_t stale_discarded_ = 0;
-  std::uint64_t lines_rejected_ = 0;
+  link_stream link_;       // the TCP socket or the serial port
+  transaction_core core_;  // trids, framing, stale replies: everything but the I/O
+  turn_channel turn_;
 };
 
 }  // namespace gyrorts::geocom
