@@ -63,8 +63,7 @@ asio::awaitable<void> connection::run() {
     state_->log(std::string("connection failed: ") + e.what());
   }
   phase_ = phase::done;
-  const std::lock_guard lock(state_->mutex);
-  state_->connections.erase(id_);
+  state_->connection_ended(id_);
 }
 
 http_response connection::error_response(const http_request& req, unsigned status,

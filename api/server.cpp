@@ -7,6 +7,8 @@
 #include "drivers/use_tuple.hpp"
 
 #include <boost/asio/co_spawn.hpp>
+#include <boost/asio/experimental/awaitable_operators.hpp>
+#include <boost/asio/experimental/concurrent_channel.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
@@ -21,6 +23,7 @@ namespace gyrorts::api {
 
 namespace asio = boost::asio;
 using asio::ip::tcp;
+using namespace asio::experimental::awaitable_operators;
 
 void server_state::log(std::string_view line) const {
   if (config.log) {
@@ -126,9 +129,17 @@ asio::awaitable<void> server::accept_loop() {
 }
 
 asio::awaitable<void> server::shutdown(std::chrono::milliseconds grace) {
+  const auto executor = co_await asio::this_coro::executor;
+  // The last connection to end sends into this channel (thread-safe; a send before the receive
+  // waits in its buffer), so shutdown sleeps until then instead of polling the registry.
+  using gone_channel = asio::experimental::concurrent_channel<void(boost::system::error_code)>;
+  const auto gone = std::make_shared<gone_channel>(executor, 1);
   {
     const std::lock_guard lock(state_->mutex);
     state_->stopping.store(true);
+    state_->on_all_gone = [gone] {
+      gone->try_send(boost::system::error_code{});
+    };
   }
   asio::post(acceptor_.get_executor(), [this] {
     boost::system::error_code ignored;
@@ -144,21 +155,23 @@ asio::awaitable<void> server::shutdown(std::chrono::milliseconds grace) {
   };
   for (const auto& c : snapshot()) c->stop();
 
-  asio::steady_timer tick(co_await asio::this_coro::executor);
-  const auto deadline = std::chrono::steady_clock::now() + grace;
-  while (state_->live_connections() > 0 && std::chrono::steady_clock::now() < deadline) {
-    tick.expires_after(std::chrono::milliseconds(10));
-    co_await tick.async_wait(drivers::use_tuple);
-  }
+  const auto all_gone_by =
+      [&](std::chrono::steady_clock::time_point deadline) -> asio::awaitable<void> {
+    asio::steady_timer timer(executor, deadline);
+    while (state_->live_connections() > 0 && std::chrono::steady_clock::now() < deadline) {
+      co_await (gone->async_receive(drivers::use_tuple) || timer.async_wait(drivers::use_tuple));
+    }
+  };
+  co_await all_gone_by(std::chrono::steady_clock::now() + grace);
   if (state_->live_connections() > 0) {
     state_->log("closing " + std::to_string(state_->live_connections()) +
                 " connections after the grace period");
     for (const auto& c : snapshot()) c->force_close();
-    const auto hard = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-    while (state_->live_connections() > 0 && std::chrono::steady_clock::now() < hard) {
-      tick.expires_after(std::chrono::milliseconds(10));
-      co_await tick.async_wait(drivers::use_tuple);
-    }
+    co_await all_gone_by(std::chrono::steady_clock::now() + std::chrono::seconds(2));
+  }
+  {
+    const std::lock_guard lock(state_->mutex);
+    state_->on_all_gone = nullptr;
   }
   state_->log("stopped");
 }

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -27,6 +28,15 @@ struct server_state {
   std::mutex mutex;
   std::map<std::uint64_t, std::weak_ptr<connection>> connections;
   std::uint64_t next_id = 1;
+  // Set by shutdown() (under the mutex): called, under the mutex, when the last connection ends.
+  std::function<void()> on_all_gone;
+
+  // A connection's last act: it leaves the registry, and the last one wakes shutdown().
+  void connection_ended(std::uint64_t id) {
+    const std::lock_guard lock(mutex);
+    connections.erase(id);
+    if (connections.empty() && on_all_gone) on_all_gone();
+  }
 
   void log(std::string_view line) const;
   std::size_t live_connections() {

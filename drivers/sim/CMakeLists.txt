@@ -1,6 +1,5 @@
 # drivers/sim: gyrorts-sim, the fake gyro RTS: a sans-I/O engine library and the executable.
 add_library(gyrorts_sim STATIC
-  scene_error.cpp
   scene.cpp
   shuttle.cpp
   sim_clock.cpp

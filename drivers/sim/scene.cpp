@@ -1,6 +1,7 @@
 // scene.cpp: the scene loader: JSON (units as written in docs/simulator.md) to SI, validated.
 #include "drivers/sim/scene.hpp"
 
+#include "drivers/json/site.hpp"
 #include "drivers/sim/scene_error.hpp"
 #include "geo/angles.hpp"
 
@@ -30,18 +31,6 @@ double degrees(const field_reader& r, std::string_view name, double fallback, do
 geo::grid_point read_point(const field_reader& r) {
   return {r.required_number("northing", -big, big), r.required_number("easting", -big, big),
           r.required_number("height", -1e5, 1e5)};
-}
-
-site_params read_site(const field_reader& r) {
-  site_params s;
-  s.crs = r.string("crs", "");
-  s.lat_deg = r.required_number("lat", -90.0, 90.0);
-  s.lon_deg = r.required_number("lon", -180.0, 180.0);
-  s.mean_height = r.number("mean_height", 0.0, -1e4, 1e4);
-  s.refraction_k = r.number("refraction_k", 0.13, -2.0, 2.0);
-  s.earth_radius = r.number("earth_radius", 6371000.0, 6.0e6, 7.0e6);
-  r.finish();
-  return s;
 }
 
 station_params read_station(const field_reader& r) {
@@ -215,7 +204,7 @@ scene parse_scene(const nlohmann::json& document) {
   (void)r.string("description", "");
   s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, 9007199254740991LL));
   s.time_scale = r.number("time_scale", 1.0, 1e-3, 1e6);
-  s.site = read_site(r.object("site"));
+  s.site = drivers::read_site(r.object("site"));
   s.station = read_station(r.object("station"));
   s.identity = read_identity(r.object("instrument"));
   s.gyro = read_gyro(r.object("gyro"));

@@ -2,6 +2,7 @@
 // occlusions (SI units internally; the JSON spelling and its units are in docs/simulator.md).
 #pragma once
 
+#include "drivers/json/site.hpp"
 #include "geo/types.hpp"
 
 #include <nlohmann/json_fwd.hpp>
@@ -13,14 +14,8 @@
 
 namespace gyrorts::sim {
 
-struct site_params {
-  std::string crs;  // "EPSG:4548", a PROJ string, or empty: the CGCS2000 3-degree zone of lat/lon
-  double lat_deg = 0.0;
-  double lon_deg = 0.0;
-  double mean_height = 0.0;  // m above the ellipsoid, used in the distance reduction
-  double refraction_k = 0.13;
-  double earth_radius = 6371000.0;
-};
+// The site block: the one reader and its limits are the service configuration's too.
+using site_params = drivers::site_config;
 
 // How one support advance moves the station (and everything that moves with the face).
 struct advance_params {

@@ -1,7 +1,7 @@
 // config.cpp: parsing and validation of the service configuration.
 #include "service/config/config.hpp"
 
-#include "service/config/json_reader.hpp"
+#include "drivers/json/field_reader.hpp"
 
 #include <fstream>
 #include <set>
@@ -10,33 +10,23 @@
 namespace gyrorts::service {
 namespace {
 
-std::chrono::milliseconds millis(const json_reader& r, std::string_view name,
+using drivers::field_reader;
+
+std::chrono::milliseconds millis(const field_reader& r, std::string_view name,
                                  std::chrono::milliseconds fallback) {
   return std::chrono::milliseconds(r.integer(name, fallback.count(), 0, 3'600'000));
 }
 
-site_config parse_site(const json_reader& r) {
-  site_config site;
-  site.crs = r.string("crs", "");
-  site.lat_deg = r.required_number("lat", -90.0, 90.0);
-  site.lon_deg = r.required_number("lon", -180.0, 180.0);
-  site.mean_height = r.number("mean_height", 0.0, -12000.0, 9000.0);
-  site.refraction_k = r.number("refraction_k", 0.13, -2.0, 2.0);
-  site.earth_radius = r.number("earth_radius", 6371000.0, 6.0e6, 6.5e6);
-  r.no_unknown_keys();
-  return site;
-}
-
-point_sigma parse_sigma(const json_reader& r) {
+point_sigma parse_sigma(const field_reader& r) {
   point_sigma s;
   s.northing = r.number("northing", 0.0, 0.0, 10.0);
   s.easting = r.number("easting", 0.0, 0.0, 10.0);
   s.height = r.number("height", 0.0, 0.0, 10.0);
-  r.no_unknown_keys();
+  r.finish();
   return s;
 }
 
-control_point_config parse_control_point(const json_reader& r) {
+control_point_config parse_control_point(const field_reader& r) {
   control_point_config cp;
   cp.id = r.required_string("id");
   cp.northing = r.required_number("northing", -1e8, 1e8);
@@ -45,11 +35,11 @@ control_point_config parse_control_point(const json_reader& r) {
   cp.sigma = parse_sigma(r.object("sigma"));
   cp.prism_constant = r.number("prism_constant", 0.0, -1.0, 1.0);
   cp.reflector_height = r.number("reflector_height", 0.0, -10.0, 10.0);
-  r.no_unknown_keys();
+  r.finish();
   return cp;
 }
 
-target_config parse_target(const json_reader& r) {
+target_config parse_target(const field_reader& r) {
   target_config t;
   t.id = r.required_string("id");
   t.prism_constant = r.number("prism_constant", 0.0, -1.0, 1.0);
@@ -64,19 +54,19 @@ target_config parse_target(const json_reader& r) {
   t.region.max_height = region.number("max_height", 9000.0, -12000.0, 9000.0);
   if (t.region.min_height > t.region.max_height)
     throw config_error(region.key_of("min_height"), "must not exceed max_height");
-  region.no_unknown_keys();
+  region.finish();
   const auto expected = r.object("expected");
   if (r.has("expected")) {
     t.expected_northing = expected.required_number("northing", -1e8, 1e8);
     t.expected_easting = expected.required_number("easting", -1e8, 1e8);
     t.expected_height = expected.required_number("height", -12000.0, 9000.0);
-    expected.no_unknown_keys();
+    expected.finish();
   }
-  r.no_unknown_keys();
+  r.finish();
   return t;
 }
 
-instrument_config parse_instrument(const json_reader& r) {
+instrument_config parse_instrument(const field_reader& r) {
   instrument_config in;
   in.transport = r.string("transport", "tcp");
   if (in.transport != "tcp" && in.transport != "serial")
@@ -101,11 +91,11 @@ instrument_config parse_instrument(const json_reader& r) {
   in.distance_sigma_ppm = r.number("distance_sigma_ppm", in.distance_sigma_ppm, 0.0, 100.0);
   in.compensator_range_arcsec =
       r.number("compensator_range_arcsec", in.compensator_range_arcsec, 1.0, 3600.0);
-  r.no_unknown_keys();
+  r.finish();
   return in;
 }
 
-std::vector<std::string> parse_ids(const json_reader& r, std::string_view name) {
+std::vector<std::string> parse_ids(const field_reader& r, std::string_view name) {
   std::vector<std::string> ids;
   const auto& list = r.array(name);
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -116,7 +106,7 @@ std::vector<std::string> parse_ids(const json_reader& r, std::string_view name) 
   return ids;
 }
 
-station_config parse_station(const json_reader& r) {
+station_config parse_station(const field_reader& r) {
   station_config s;
   s.id = r.required_string("id");
   s.instrument = parse_instrument(r.object("instrument"));
@@ -125,7 +115,7 @@ station_config parse_station(const json_reader& r) {
   s.approx_easting = approx.required_number("easting", -1e8, 1e8);
   s.approx_height = approx.required_number("height", -12000.0, 9000.0);
   s.approx_tolerance = approx.number("tolerance", s.approx_tolerance, 0.01, 1000.0);
-  approx.no_unknown_keys();
+  approx.finish();
   s.instrument_height = r.number("instrument_height", 0.0, -10.0, 10.0);
   s.gyro_constant_arcsec = r.number("gyro_constant_arcsec", 0.0, -36000.0, 36000.0);
   s.gyro_sigma_arcsec = r.number("gyro_sigma_arcsec", s.gyro_sigma_arcsec, 0.1, 36000.0);
@@ -150,22 +140,24 @@ station_config parse_station(const json_reader& r) {
   s.max_control_point_failures =
       static_cast<int>(r.integer("max_control_point_failures", 5, 1, 1000));
   s.kalman_process_noise = r.number("kalman_process_noise", s.kalman_process_noise, 1e-6, 100.0);
-  r.no_unknown_keys();
+  s.link_check = std::chrono::milliseconds(
+      static_cast<std::int64_t>(1000.0 * r.number("link_check_s", 5.0, 0.0, 3600.0)));
+  r.finish();
   return s;
 }
 
-database_config parse_database(const json_reader& r) {
+database_config parse_database(const field_reader& r) {
   database_config d;
   d.url = r.string("url", "");
   d.journal_dir = r.string("journal_dir", d.journal_dir);
   d.batch_rows = static_cast<std::size_t>(r.integer("batch_rows", 500, 1, 100000));
   d.batch_interval = millis(r, "batch_interval_ms", d.batch_interval);
   d.queue_capacity = static_cast<std::size_t>(r.integer("queue_capacity", 100000, 16, 10000000));
-  r.no_unknown_keys();
+  r.finish();
   return d;
 }
 
-api_config parse_api(const json_reader& r) {
+api_config parse_api(const field_reader& r) {
   api_config a;
   a.listen = r.string("listen", a.listen);
   a.allow_anonymous_reads = r.boolean("allow_anonymous_reads", false);
@@ -191,18 +183,18 @@ api_config parse_api(const json_reader& r) {
   const auto& tokens = r.array("tokens");
   std::set<std::string> seen;
   for (std::size_t i = 0; i < tokens.size(); ++i) {
-    const json_reader t(tokens[i], r.key_of("tokens") + "/" + std::to_string(i));
+    const field_reader t(tokens[i], r.key_of("tokens") + "/" + std::to_string(i));
     token_config tc;
     tc.token = t.required_string("token");
     tc.role = t.required_string("role");
     if (tc.role != "viewer" && tc.role != "operator")
       throw config_error(t.key_of("role"), "must be \"viewer\" or \"operator\"");
     tc.name = t.string("name", "");
-    t.no_unknown_keys();
+    t.finish();
     if (!seen.insert(tc.token).second) throw config_error(t.key_of("token"), "is duplicated");
     a.tokens.push_back(std::move(tc));
   }
-  r.no_unknown_keys();
+  r.finish();
   return a;
 }
 
@@ -213,7 +205,7 @@ std::vector<T> parse_list(const nlohmann::json& list, const std::string& key, Pa
   std::set<std::string> ids;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string item_key = key + "/" + std::to_string(i);
-    T item = parse(json_reader(list[i], item_key));
+    T item = parse(field_reader(list[i], item_key));
     if (!ids.insert(item.id).second) throw config_error(item_key + "/id", "is duplicated");
     out.push_back(std::move(item));
   }
@@ -244,9 +236,9 @@ const target_config* service_config::find_target(std::string_view id) const {
 }
 
 service_config parse_config(const nlohmann::json& document) {
-  const json_reader root(document, "");
+  const field_reader root(document, "");
   service_config c;
-  c.site = parse_site(root.object("site"));
+  c.site = drivers::read_site(root.object("site"));
   c.database = parse_database(root.object("database"));
   c.api = parse_api(root.object("api"));
   c.control_points = parse_control_points(root.array("control_points"), "/control_points");
@@ -265,7 +257,7 @@ service_config parse_config(const nlohmann::json& document) {
         throw config_error(key + "/targets/" + std::to_string(j),
                            "unknown target \"" + s.targets[j] + "\"");
   }
-  root.no_unknown_keys();
+  root.finish();
   return c;
 }
 

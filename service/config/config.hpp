@@ -1,6 +1,9 @@
 // config.hpp: the service configuration (one JSON file), validated at start.
 #pragma once
 
+#include "drivers/json/field_error.hpp"
+#include "drivers/json/site.hpp"
+
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -12,25 +15,12 @@
 
 namespace gyrorts::service {
 
-// A configuration error names the key (a JSON pointer such as /stations/0/instrument/port).
-class config_error : public std::runtime_error {
- public:
-  config_error(std::string key, const std::string& reason)
-      : std::runtime_error(key + ": " + reason), key_(std::move(key)) {}
-  const std::string& key() const { return key_; }
+// A configuration error names the key (a JSON pointer such as /stations/0/instrument/port): the
+// same error as every JSON document's (drivers::field_error).
+using config_error = drivers::field_error;
 
- private:
-  std::string key_;
-};
-
-struct site_config {
-  std::string crs;  // "EPSG:4549", a PROJ string, or empty: CGCS2000 3-degree zone of lat/lon
-  double lat_deg = 0.0;
-  double lon_deg = 0.0;
-  double mean_height = 0.0;  // height of the face above the ellipsoid, m (for distance reduction)
-  double refraction_k = 0.13;
-  double earth_radius = 6371000.0;
-};
+// The site block, read by the one site reader (drivers/json/site.hpp) that scenes use too.
+using site_config = drivers::site_config;
 
 struct point_sigma {
   double northing = 0.0;
@@ -105,6 +95,8 @@ struct station_config {
   std::chrono::seconds track_duration{0};  // >0: track each target this long, then the next
   int max_control_point_failures = 5;
   double kalman_process_noise = 0.5;  // m/s^2
+  // In a waiting state, how often the station checks that the instrument still answers (0: never).
+  std::chrono::milliseconds link_check{5000};
 };
 
 struct token_config {

@@ -2,9 +2,11 @@
 #include "service/station/station.hpp"
 
 #include "drivers/instrument_error.hpp"
+#include "drivers/use_tuple.hpp"
 #include "geo/angles.hpp"
 #include "service/station/automatic_mode.hpp"
 
+#include <boost/asio/bind_cancellation_slot.hpp>
 #include <boost/asio/bind_executor.hpp>
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/dispatch.hpp>
@@ -55,6 +57,7 @@ station::station(strand_type strand, station_config config, site_model site,
       automatic_(config_.automatic),
       next_seq_(next_seq),
       next_setup_id_(next_setup_id),
+      jobs_done_(strand_),
       items_(std::move(items)) {
   update_view();
 }
@@ -67,13 +70,15 @@ asio::awaitable<void> station::shutdown() {
   co_await asio::dispatch(asio::bind_executor(strand_, asio::use_awaitable));
   running_ = false;
   ++generation_;
+  // Each job's current operation (an instrument request, a search, a wait) ends now with
+  // operation_aborted, and the job with it; the closed link ends any that ignores cancellation.
+  for (auto& job : jobs_) job.emit(asio::cancellation_type::terminal);
   instrument_->close();
-  // Let the jobs see the closed link and finish, so nothing outlives the station's strand.
-  asio::steady_timer timer(strand_);
-  for (int i = 0; i < 200 && jobs_running_ > 0; ++i) {
-    timer.expires_after(std::chrono::milliseconds(10));
-    co_await timer.async_wait(asio::use_awaitable);
-  }
+  if (jobs_.empty()) co_return;
+  // Woken by the last job's end (which cancels the wait); the bound is for a job stuck in
+  // something that neither cancellation nor the closed link ends.
+  jobs_done_.expires_after(std::chrono::seconds(2));
+  co_await jobs_done_.async_wait(drivers::use_tuple);
 }
 
 std::shared_ptr<const catalogue> station::items() const {
@@ -224,16 +229,20 @@ void station::publish_fault(std::string reason) {
 }
 
 void station::spawn(awaitable job) {
-  ++jobs_running_;
-  asio::co_spawn(strand_, std::move(job), [self = shared_from_this()](std::exception_ptr e) {
-    --self->jobs_running_;
-    if (!e) return;
-    try {
-      std::rethrow_exception(e);
-    } catch (const std::exception& ex) {
-      self->publish_fault(std::string("job failed: ") + ex.what());
-    }
-  });
+  const auto signal = jobs_.emplace(jobs_.end());
+  asio::co_spawn(strand_, std::move(job),
+                 asio::bind_cancellation_slot(
+                     signal->slot(), [self = shared_from_this(), signal](std::exception_ptr e) {
+                       self->jobs_.erase(signal);
+                       if (self->jobs_.empty() && !self->running_) self->jobs_done_.cancel();
+                       // A job cancelled by shutdown ends with operation_aborted: that is no fault.
+                       if (!e || !self->running_) return;
+                       try {
+                         std::rethrow_exception(e);
+                       } catch (const std::exception& ex) {
+                         self->publish_fault(std::string("job failed: ") + ex.what());
+                       }
+                     }));
 }
 
 void station::on_entered() {
@@ -266,7 +275,26 @@ void station::on_entered() {
       spawn(track_job(g));
       return;
     default:
+      // A state that waits for an instruction.
       decide();
+      if (config_.link_check.count() > 0) spawn(link_watch_job(g));
+  }
+}
+
+// While the station waits nothing else talks to the instrument: without a question now and then,
+// a cut cable would show only at the next instruction. An answer of any kind (an error code too)
+// means the link is there; a link failure or a restart is taken as in any job.
+asio::awaitable<void> station::link_watch_job(std::uint64_t g) {
+  while (current(g)) {
+    co_await wait_for(config_.link_check);
+    if (!current(g)) co_return;
+    auto status = co_await instrument_->lock_status();
+    if (!current(g)) co_return;
+    if (!status && is_link_error(status.error())) {
+      fail_job(g, status.error(), station_event_kind::link_lost, "link check");
+      co_return;
+    }
+    if (instrument_restarted(g)) co_return;
   }
 }
 

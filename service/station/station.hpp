@@ -17,9 +17,12 @@
 
 #include <boost/asio/any_io_executor.hpp>
 #include <boost/asio/awaitable.hpp>
+#include <boost/asio/cancellation_signal.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 
 #include <functional>
+#include <list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -71,7 +74,8 @@ class station : public std::enable_shared_from_this<station> {
 
   const std::string& id() const { return config_.id; }
   void start();
-  // Stops every job and closes the instrument; the station can not be restarted.
+  // Cancels every job (their instrument operations and waits end at once), closes the instrument
+  // and returns when the last job has finished; the station can not be restarted.
   boost::asio::awaitable<void> shutdown();
 
   // An instruction from the API (role "operator") or anything else that speaks for a person.
@@ -104,6 +108,8 @@ class station : public std::enable_shared_from_this<station> {
   bool is_link_error(const boost::system::error_code& ec) const;
   void fail_job(std::uint64_t generation, const boost::system::error_code& ec,
                 station_event_kind on_other, std::string what);
+
+  awaitable link_watch_job(std::uint64_t generation);
 
   // Set-up jobs (station_setup_jobs.cpp).
   awaitable connect_job(std::uint64_t generation);
@@ -156,7 +162,10 @@ class station : public std::enable_shared_from_this<station> {
   std::int64_t next_seq_;
   std::int64_t next_setup_id_;
   std::chrono::steady_clock::time_point tracking_since_;
-  std::size_t jobs_running_ = 0;
+  // One cancellation signal per running job (shutdown emits them all), and the timer shutdown
+  // waits on: the last job to end cancels it.
+  std::list<boost::asio::cancellation_signal> jobs_;
+  boost::asio::steady_timer jobs_done_;
   std::uint64_t instrument_restarts_ = 0;  // instrument_->restarts() when last connected
 
   mutable std::mutex view_mutex_;  // guards the two below, read from any thread

@@ -276,23 +276,30 @@ void fix_writer::run() {
       set_error(std::string("writer: ") + e.what());
     }
     b.clear();
-    const std::lock_guard lk(m_);
-    writing_ = false;
-    if (stop_now && queue_.empty()) break;
+    {
+      const std::lock_guard lk(m_);
+      writing_ = false;
+      ++rounds_;
+    }
+    round_done_.notify_all();
+    if (stop_now) {
+      const std::lock_guard lk(m_);
+      if (queue_.empty()) break;
+    }
   }
 }
 
 bool fix_writer::wait_idle(std::chrono::milliseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock lk(m_);
   for (;;) {
-    bool idle = false;
-    {
-      const std::lock_guard lk(m_);
-      idle = queue_.empty() && !writing_;
-    }
+    const bool idle = queue_.empty() && !writing_;
+    const auto seen = rounds_;
+    lk.unlock();
     if (idle && journal_.stats().records == 0) return true;
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    lk.lock();
+    // Whatever changes the answer happens in a round of the writer thread: wait for the next.
+    if (!round_done_.wait_until(lk, deadline, [&] { return rounds_ != seen; })) return false;
   }
 }
 

@@ -125,7 +125,9 @@ class fix_writer {
   mutable std::condition_variable cv_;
   batch queue_;
   bool stopping_ = false;
-  bool writing_ = false;  // the thread holds a batch it has not yet committed or journaled
+  bool writing_ = false;      // the thread holds a batch it has not yet committed or journaled
+  std::uint64_t rounds_ = 0;  // rounds of the writer thread (a batch, a replay, or an idle pass)
+  mutable std::condition_variable round_done_;  // notified at the end of each round
   std::unordered_map<std::string, std::int64_t> submitted_max_;
   bool unclean_start_ = false;  // the previous run did not stop(): max_seq() includes the ceiling
 

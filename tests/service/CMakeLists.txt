@@ -6,5 +6,5 @@ gyrorts_add_test(service_unit_tests LABEL unit
 
 # The real station over a scripted instrument (no sockets, no simulator process).
 gyrorts_add_test(station_tests LABEL unit
-  SOURCES station_test.cpp station_rig.cpp scripted_instrument.cpp
+  SOURCES station_test.cpp station_table_test.cpp station_rig.cpp scripted_instrument.cpp
   LIBS gyrorts_service)

@@ -43,6 +43,17 @@ TEST(Config, MinimalConfigGetsTheDocumentedDefaults) {
   EXPECT_EQ(c.database.batch_rows, 500u);
 }
 
+// The configuration's site block is a scene's: the same limits (see the scene test of the same
+// name).
+TEST(Config, TheSiteBlockHasTheScenesLimits) {
+  auto doc = minimal();
+  doc["site"]["earth_radius"] = 6.8e6;
+  EXPECT_EQ(error_key(doc), "/site/earth_radius");
+  doc = minimal();
+  doc["site"]["mean_height"] = -11000.0;
+  EXPECT_EQ(error_key(doc), "<no error>");
+}
+
 TEST(Config, BadValuesNameTheirKey) {
   auto doc = minimal();
   doc["site"]["lat"] = 91.0;

@@ -2,7 +2,11 @@
 #include "tests/service/scripted_instrument.hpp"
 
 #include "drivers/instrument_error.hpp"
+#include "drivers/use_tuple.hpp"
 #include "geo/angles.hpp"
+
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/this_coro.hpp>
 
 #include <cmath>
 #include <string>
@@ -94,6 +98,16 @@ boost::system::error_code scripted_instrument::begin(const char* operation) {
   return make_error_code(code);
 }
 
+boost::asio::awaitable<boost::system::error_code> scripted_instrument::hold(const char* operation) {
+  const auto it = script_->takes.find(operation);
+  if (it == script_->takes.end() || it->second.count() <= 0) co_return boost::system::error_code{};
+  boost::asio::steady_timer busy(co_await boost::asio::this_coro::executor, it->second);
+  const auto [ec] = co_await busy.async_wait(drivers::use_tuple);
+  if (!ec) co_return boost::system::error_code{};
+  script_->calls.push_back(std::string(operation) + " cancelled");
+  co_return make_error_code(fake_errc::failed);
+}
+
 boost::asio::awaitable<drivers::result<void>> scripted_instrument::connect() {
   auto& s = *script_;
   s.calls.emplace_back("connect");
@@ -119,6 +133,7 @@ boost::asio::awaitable<drivers::result<drivers::identity>> scripted_instrument::
 
 boost::asio::awaitable<drivers::result<drivers::level_status>> scripted_instrument::level() {
   if (auto ec = begin("level")) co_return ec;
+  if (auto ec = co_await hold("level")) co_return ec;
   co_return drivers::level_status{script_->level_ok, script_->cross_tilt, script_->length_tilt,
                                   geo::arcsec_to_rad(240.0)};
 }
@@ -132,6 +147,7 @@ boost::asio::awaitable<drivers::result<drivers::level_status>> scripted_instrume
 boost::asio::awaitable<drivers::result<drivers::north_seek_result>>
 scripted_instrument::north_seek() {
   if (auto ec = begin("north_seek")) co_return ec;
+  if (auto ec = co_await hold("north_seek")) co_return ec;
   // With the gyro constant and the convergence both zero, the gyro azimuth of the pointing is its
   // grid azimuth: omega + hz.
   const auto& s = *script_;
@@ -181,6 +197,7 @@ boost::asio::awaitable<drivers::result<void>> scripted_instrument::fine_adjust(
 boost::asio::awaitable<drivers::result<void>> scripted_instrument::search(
     drivers::search_window window) {
   if (auto ec = begin("search")) co_return ec;
+  if (auto ec = co_await hold("search")) co_return ec;
   if (auto missed = find(window, 0.0, 1e9)) co_return missed;
   co_return drivers::result<void>{};
 }
@@ -206,6 +223,7 @@ boost::asio::awaitable<drivers::result<bool>> scripted_instrument::lock_status()
 
 boost::asio::awaitable<drivers::result<drivers::measurement>> scripted_instrument::measure() {
   if (auto ec = begin("measure")) co_return ec;
+  if (auto ec = co_await hold("measure")) co_return ec;
   auto& s = *script_;
   drivers::measurement m;
   m.cross_incline = s.cross_tilt;

@@ -5,8 +5,10 @@
 #include "drivers/instrument.hpp"
 #include "geo/types.hpp"
 
+#include <boost/asio/awaitable.hpp>
 #include <boost/system/error_category.hpp>
 
+#include <chrono>
 #include <deque>
 #include <map>
 #include <memory>
@@ -47,7 +49,10 @@ struct instrument_script {
   double hz = 0.4, v = 1.5;  // where the telescope points
   std::string locked;        // id of the prism the ATR is on, empty when none
   std::map<std::string, std::deque<fake_errc>> fail_next;  // per operation, taken in turn
-  bool refuse_connect = false;     // every connect fails (the instrument is away)
+  bool refuse_connect = false;  // every connect fails (the instrument is away)
+  // How long an operation takes ("level", "north_seek", "search", "measure"; steady time); one
+  // cancelled meanwhile is logged as "<operation> cancelled" and fails.
+  std::map<std::string, std::chrono::milliseconds> takes;
   std::vector<std::string> calls;  // every operation, in order
 
   fake_prism* prism(const std::string& id);
@@ -87,6 +92,8 @@ class scripted_instrument final : public drivers::instrument {
  private:
   // Logs the call; the link's state or a scripted fault, if either stops it.
   boost::system::error_code begin(const char* operation);
+  // Waits as long as script.takes says the operation takes; an error when cancelled meanwhile.
+  boost::asio::awaitable<boost::system::error_code> hold(const char* operation);
   // The one visible prism within the window around the pointing, or why there is none.
   boost::system::error_code find(drivers::search_window window, double min_range, double max_range);
 

@@ -39,7 +39,8 @@ station_rig::station_rig() {
   config.targets = {"face-1"};
   config.setup_method = "backsight";
   config.search_window_deg = 6.0;
-  config.rate_hz = 50.0;  // tracking polls every 20 ms
+  config.rate_hz = 20.0;  // tracking polls every 50 ms, the most the configuration allows
+  config.link_check = std::chrono::milliseconds(20);
   config.automatic = false;
   config.gyro_sigma_arcsec = 20.0;
 }
@@ -73,12 +74,12 @@ station_rig::~station_rig() {
   shutdown();
 }
 
-void station_rig::shutdown() {
-  if (!station || stopped_) return;
+bool station_rig::shutdown() {
+  if (!station || stopped_) return true;
   stopped_ = true;
   bool done = false;
   asio::co_spawn(io, station->shutdown(), [&](std::exception_ptr) { done = true; });
-  run_until([&] { return done; });
+  return run_until([&] { return done; });
 }
 
 service::station_state station_rig::state() const {
@@ -125,6 +126,22 @@ bool station_rig::saw_transition(const std::string& from, const std::string& to)
         e.state == to)
       return true;
   return false;
+}
+
+bool station_rig::saw_transition(const std::string& from, const std::string& event,
+                                 const std::string& to) const {
+  for (const auto& e : events)
+    if (e.type == service::station_event::kind::state_change && e.from_state == from &&
+        e.state == to && e.reason.rfind(event, 0) == 0)
+      return true;
+  return false;
+}
+
+std::size_t station_rig::entries(const std::string& state) const {
+  std::size_t n = 0;
+  for (const auto& e : events)
+    if (e.type == service::station_event::kind::state_change && e.state == state) ++n;
+  return n;
 }
 
 const service::station_event* station_rig::last_change_to(const std::string& state) const {

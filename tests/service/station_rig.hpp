@@ -44,8 +44,14 @@ struct station_rig {
   // The state changes so far as "from -event-> to" lines ("event" is the reason's first word).
   std::vector<std::string> transitions() const;
   bool saw_transition(const std::string& from, const std::string& to) const;
+  // A state change from -> to caused by `event` (its reason starts with the event's name).
+  bool saw_transition(const std::string& from, const std::string& event,
+                      const std::string& to) const;
+  // How often the station has entered `state` so far.
+  std::size_t entries(const std::string& state) const;
   const service::station_event* last_change_to(const std::string& state) const;
-  void shutdown();
+  // Awaits station::shutdown(); true when it returned (within 5 s of wall time).
+  bool shutdown();
 
  private:
   bool stopped_ = false;

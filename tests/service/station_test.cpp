@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace gyrorts::test {
 namespace {
@@ -287,6 +289,33 @@ TEST(Station, TheAutomaticModeSetsUpAndTracksWithoutAnOperator) {
   ASSERT_TRUE(r.run_until([&] { return !r.fixes.empty(); }));
   for (const auto& e : r.events)
     if (e.type == service::station_event::kind::command) EXPECT_EQ(e.role, "auto") << e.reason;
+}
+
+// Shutdown cancels the job in progress instead of waiting for it: a search that would take a minute
+// ends at once, and shutdown returns with it.
+TEST(Station, ShutdownCancelsASearchInProgressAndReturnsWhenTheJobHasEnded) {
+  station_rig r;
+  r.start();
+  set_up(r);
+  r.script->takes["search"] = std::chrono::seconds(60);
+  ASSERT_TRUE(r.command("search_target"));
+  const auto searching = [&] {
+    return std::find(r.script->calls.begin(), r.script->calls.end(), "search") !=
+           r.script->calls.end();
+  };
+  ASSERT_TRUE(r.run_until([&] { return r.state() == st::searching_target && searching(); }));
+  const auto asked = std::chrono::steady_clock::now();
+  ASSERT_TRUE(r.shutdown());
+  const auto took = std::chrono::steady_clock::now() - asked;
+  EXPECT_LT(took, r.script->takes["search"]) << "shutdown waited for the search";
+  EXPECT_NE(std::find(r.script->calls.begin(), r.script->calls.end(), "search cancelled"),
+            r.script->calls.end());
+  EXPECT_FALSE(r.script->connected);
+  // A job ended by shutdown is not a fault.
+  for (const auto& e : r.events)
+    if (e.type == service::station_event::kind::fault) ADD_FAILURE() << e.reason;
+  std::printf("shutdown with a search in progress took %.3f ms\n",
+              std::chrono::duration<double, std::milli>(took).count());
 }
 
 }  // namespace

@@ -90,6 +90,17 @@ TEST(Scene, PaperTargetsAreAtThePapersDistancesFromBs1) {
   }
 }
 
+// A scene's site block is the configuration's: the same limits (an Earth radius of 6 800 km is
+// refused by both, a face 11 km below the ellipsoid accepted by both).
+TEST(Scene, TheSiteBlockHasTheConfigurationsLimits) {
+  auto doc = test::base_scene();
+  doc["site"]["earth_radius"] = 6.8e6;
+  EXPECT_EQ(error_key(doc), "/site/earth_radius");
+  doc = test::base_scene();
+  doc["site"]["mean_height"] = -11000.0;
+  EXPECT_EQ(error_key(doc), "(no error)");
+}
+
 TEST(Scene, ErrorsNameTheKey) {
   auto doc = test::base_scene();
   doc["station"].erase("id");

@@ -1,10 +1,10 @@
-// scene_error.cpp: the validating JSON field reader used by the scene loader and the control API.
-#include "drivers/sim/scene_error.hpp"
+// field_reader.cpp: the validating JSON field reader of the configuration, the scenes and requests.
+#include "drivers/json/field_reader.hpp"
 
 #include <cmath>
 #include <cstdio>
 
-namespace gyrorts::sim {
+namespace gyrorts::drivers {
 namespace {
 
 const nlohmann::json& empty_object() {
@@ -19,7 +19,7 @@ const nlohmann::json& empty_array() {
 
 std::string format_bound(double value) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
   return buffer;
 }
 
@@ -27,7 +27,7 @@ std::string format_bound(double value) {
 
 field_reader::field_reader(const nlohmann::json& object, std::string key)
     : json_(object), key_(std::move(key)) {
-  if (!json_.is_object()) throw scene_error(key_, "must be an object");
+  if (!json_.is_object()) throw field_error(key_, "must be an object");
 }
 
 std::string field_reader::key_of(std::string_view name) const {
@@ -41,16 +41,16 @@ bool field_reader::has(std::string_view name) const {
 const nlohmann::json& field_reader::member(std::string_view name) const {
   seen_.insert(std::string(name));
   const auto it = json_.find(name);
-  if (it == json_.end()) throw scene_error(key_of(name), "is required");
+  if (it == json_.end()) throw field_error(key_of(name), "is required");
   return *it;
 }
 
 double field_reader::required_number(std::string_view name, double min, double max) const {
   const auto& value = member(name);
-  if (!value.is_number()) throw scene_error(key_of(name), "must be a number");
+  if (!value.is_number()) throw field_error(key_of(name), "must be a number");
   const double d = value.get<double>();
   if (!std::isfinite(d) || d < min || d > max) {
-    throw scene_error(key_of(name),
+    throw field_error(key_of(name),
                       "must be between " + format_bound(min) + " and " + format_bound(max));
   }
   return d;
@@ -67,10 +67,10 @@ long long field_reader::integer(std::string_view name, long long fallback, long 
   seen_.insert(std::string(name));
   if (!has(name)) return fallback;
   const auto& value = member(name);
-  if (!value.is_number_integer()) throw scene_error(key_of(name), "must be an integer");
+  if (!value.is_number_integer()) throw field_error(key_of(name), "must be an integer");
   const auto i = value.get<long long>();
   if (i < min || i > max) {
-    throw scene_error(key_of(name),
+    throw field_error(key_of(name),
                       "must be between " + std::to_string(min) + " and " + std::to_string(max));
   }
   return i;
@@ -80,15 +80,15 @@ std::string field_reader::string(std::string_view name, std::string fallback) co
   seen_.insert(std::string(name));
   if (!has(name)) return fallback;
   const auto& value = member(name);
-  if (!value.is_string()) throw scene_error(key_of(name), "must be a string");
+  if (!value.is_string()) throw field_error(key_of(name), "must be a string");
   return value.get<std::string>();
 }
 
 std::string field_reader::required_string(std::string_view name) const {
   const auto& value = member(name);
-  if (!value.is_string()) throw scene_error(key_of(name), "must be a string");
+  if (!value.is_string()) throw field_error(key_of(name), "must be a string");
   auto text = value.get<std::string>();
-  if (text.empty()) throw scene_error(key_of(name), "must not be empty");
+  if (text.empty()) throw field_error(key_of(name), "must not be empty");
   return text;
 }
 
@@ -96,7 +96,7 @@ bool field_reader::boolean(std::string_view name, bool fallback) const {
   seen_.insert(std::string(name));
   if (!has(name)) return fallback;
   const auto& value = member(name);
-  if (!value.is_boolean()) throw scene_error(key_of(name), "must be true or false");
+  if (!value.is_boolean()) throw field_error(key_of(name), "must be true or false");
   return value.get<bool>();
 }
 
@@ -110,14 +110,14 @@ const nlohmann::json& field_reader::array(std::string_view name) const {
   seen_.insert(std::string(name));
   if (!has(name)) return empty_array();
   const auto& value = member(name);
-  if (!value.is_array()) throw scene_error(key_of(name), "must be an array");
+  if (!value.is_array()) throw field_error(key_of(name), "must be an array");
   return value;
 }
 
 void field_reader::finish() const {
   for (const auto& [name, value] : json_.items()) {
-    if (!seen_.contains(name)) throw scene_error(key_of(name), "is not a known key");
+    if (!seen_.contains(name)) throw field_error(key_of(name), "is not a known key");
   }
 }
 
-}  // namespace gyrorts::sim
+}  // namespace gyrorts::drivers
