@@ -37,6 +37,7 @@ struct station_view {
   std::optional<service::setup_record> setup;   // the current set-up, if any
   std::optional<service::fix> last_fix;         // the last fix published, if any
   std::optional<drivers::identity> instrument;  // empty while never connected
+  std::string attention;  // what only a person can give the station now, or empty
 };
 
 struct health_view {

@@ -18,8 +18,8 @@ struct http_error {
 
 // service::errc: 409 invalid_in_state, 404 unknown_*, 422 invalid_value, 400 malformed,
 // 401 unauthorized, 403 forbidden, 413 too_large, 503 db_unavailable / busy.
-// geocom return codes: 502 instrument_error; geocom client codes: 504 instrument_timeout,
-// 503 instrument_unavailable (link down, not connected, busy), 502 otherwise.
+// An instrument's error, by its drivers::instrument_condition: timeout 504 instrument_timeout;
+// link_lost, busy 503 instrument_unavailable; every other condition 502 instrument_error.
 // asio: 504 timed_out, 503 operation_aborted. Anything else: 500 internal.
 http_error to_http(const service::failure& failure);
 

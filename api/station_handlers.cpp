@@ -64,6 +64,8 @@ nlohmann::json station_to_json(const station_view& view) {
       {"last_fix", view.last_fix ? service::fix_to_json(*view.last_fix) : nlohmann::json(nullptr)},
       {"instrument",
        view.instrument ? instrument_to_json(*view.instrument) : nlohmann::json(nullptr)},
+      {"attention",
+       view.attention.empty() ? nlohmann::json(nullptr) : nlohmann::json(view.attention)},
   };
 }
 

@@ -21,6 +21,7 @@
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/thread_pool.hpp>
 #include <boost/asio/use_awaitable.hpp>
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <cstdlib>
@@ -45,6 +46,8 @@ constexpr const char* usage_text =
     "                             of this machine)\n"
     "  --db URL                   override database.url (also $GYRORTS_DB_URL)\n"
     "  --instrument STATION=HOST:PORT   a station's instrument over TCP (repeatable)\n"
+    "  --instrument STATION=serial:DEVICE[@BAUD]\n"
+    "                                   ... or on a serial line (the file's parity)\n"
     "  --migrations DIR           the migrations (default: found next to the executable)\n"
     "  --threads N                I/O threads, 1..64 (default 2)\n"
     "  -h, --help                 this text     --version  the version and git commit\n"
@@ -67,7 +70,7 @@ serve_options parse_args(std::span<char* const> args) {
       {"--check", ""},
       {"--listen", "HOST:PORT"},
       {"--db", "URL"},
-      {"--instrument", "STATION=HOST:PORT", true},
+      {"--instrument", "STATION=HOST:PORT|serial:DEVICE[@BAUD]", true},
       {"--migrations", "DIR"},
       {"--threads", "N"},
   }};
@@ -130,6 +133,28 @@ std::pair<std::string, std::uint16_t> listen_address(const std::string& listen) 
   return {address.to_string(), port};
 }
 
+// The link an --instrument value names, as the keys of a station's instrument block:
+// "HOST:PORT" (TCP) or "serial:DEVICE[@BAUD]" (a serial line; the file's parity stays).
+nlohmann::json link_of(const std::string& value) {
+  static constexpr std::string_view serial = "serial:";
+  if (value.rfind(serial, 0) != 0) {
+    const auto [host, port] = split_host_port(value, "--instrument");
+    return {{"transport", "tcp"}, {"host", host}, {"port", port}};
+  }
+  std::string device = value.substr(serial.size());
+  nlohmann::json link = {{"transport", "serial"}};
+  if (const auto at = device.rfind('@'); at != std::string::npos) {
+    const std::string baud = device.substr(at + 1);
+    device.resize(at);
+    if (baud.empty() || baud.size() > 9 ||
+        baud.find_first_not_of("0123456789") != std::string::npos)
+      throw service::config_error("--instrument/baud", "must be a number of bits per second");
+    link["baud"] = std::stoll(baud);
+  }
+  link["device"] = device;
+  return link;
+}
+
 void apply_overrides(service::service_config& c, const serve_options& o) {
   if (o.listen) c.api.listen = *o.listen;
   if (const char* env = std::getenv("GYRORTS_DB_URL"); env && *env) c.database.url = env;
@@ -137,15 +162,14 @@ void apply_overrides(service::service_config& c, const serve_options& o) {
   for (const auto& spec : o.instruments) {
     const auto eq = spec.find('=');
     if (eq == std::string::npos)
-      throw service::config_error("--instrument", "must be STATION=HOST:PORT");
+      throw service::config_error("--instrument",
+                                  "must be STATION=HOST:PORT or STATION=serial:DEVICE[@BAUD]");
     const std::string id = spec.substr(0, eq);
+    const nlohmann::json link = link_of(spec.substr(eq + 1));
     bool found = false;
     for (auto& s : c.stations) {
       if (s.id != id) continue;
-      const auto [host, port] = split_host_port(spec.substr(eq + 1), "--instrument");
-      s.instrument.transport = "tcp";
-      s.instrument.host = host;
-      s.instrument.port = port;
+      service::override_link(s.instrument, link, "--instrument");
       found = true;
     }
     if (!found) throw service::config_error("--instrument", "unknown station \"" + id + "\"");

@@ -66,8 +66,9 @@ target_config parse_target(const field_reader& r) {
   return t;
 }
 
-instrument_config parse_instrument(const field_reader& r) {
-  instrument_config in;
+// The link's keys (transport, host, port, device, baud, parity) onto `in`, whose values are the
+// defaults: the file's instrument block and a command-line override read them alike.
+void parse_link(const field_reader& r, instrument_config& in) {
   in.transport = r.string("transport", "tcp");
   if (in.transport != "tcp" && in.transport != "serial")
     throw config_error(r.key_of("transport"), "must be \"tcp\" or \"serial\"");
@@ -80,6 +81,11 @@ instrument_config parse_instrument(const field_reader& r) {
   in.parity = r.string("parity", in.parity);
   if (in.parity != "none" && in.parity != "even" && in.parity != "odd")
     throw config_error(r.key_of("parity"), "must be none, even or odd");
+}
+
+instrument_config parse_instrument(const field_reader& r) {
+  instrument_config in;
+  parse_link(r, in);
   in.latency = millis(r, "latency_ms", in.latency);
   if (r.has("tracking_latency_ms"))
     in.tracking_latency = millis(r, "tracking_latency_ms", in.latency);
@@ -259,6 +265,15 @@ service_config parse_config(const nlohmann::json& document) {
   }
   root.finish();
   return c;
+}
+
+void override_link(instrument_config& instrument, const nlohmann::json& link,
+                   const std::string& key) {
+  const field_reader r(link, key);
+  instrument_config updated = instrument;
+  parse_link(r, updated);
+  r.finish();
+  instrument = std::move(updated);
 }
 
 service_config load_config(const std::string& path) {

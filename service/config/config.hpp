@@ -155,6 +155,10 @@ service_config load_config(const std::string& path);
 std::vector<control_point_config> parse_control_points(const nlohmann::json& list,
                                                        const std::string& key);
 std::vector<target_config> parse_targets(const nlohmann::json& list, const std::string& key);
+// Replaces the link of `instrument` (the keys transport, host, port, device, baud, parity of
+// `link`, with the file's limits; the rest keeps its value); a config_error names `key` + the key.
+void override_link(instrument_config& instrument, const nlohmann::json& link,
+                   const std::string& key);
 nlohmann::json to_json(const control_point_config& cp);
 nlohmann::json to_json(const target_config& target);
 

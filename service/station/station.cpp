@@ -21,6 +21,12 @@ namespace gyrorts::service {
 
 namespace asio = boost::asio;
 
+namespace {
+const std::string no_target_note =
+    "no target to search: the configuration lists none for this station (stations[].targets); "
+    "give one with the instruction search_target and a target id";
+}  // namespace
+
 const control_point_config* catalogue::control_point(std::string_view id) const {
   for (const auto& cp : control_points)
     if (cp.id == id) return &cp;
@@ -101,6 +107,9 @@ void station::update_view() {
   view_.state = state_;
   view_.automatic = automatic_;
   view_.target = current_target_id();
+  view_.attention = state_ == station_state::set_up && automatic_ && current_target_id().empty()
+                        ? no_target_note
+                        : std::string();
 }
 
 std::string station::current_target_id() const {
@@ -276,6 +285,12 @@ void station::on_entered() {
       return;
     default:
       // A state that waits for an instruction.
+      if (state_ == station_state::set_up && automatic_ && current_target_id().empty() &&
+          !said_no_target_) {
+        // The automatic mode has nothing to do here; say why once, not at every set-up.
+        said_no_target_ = true;
+        publish_fault(no_target_note);
+      }
       decide();
       if (config_.link_check.count() > 0) spawn(link_watch_job(g));
   }

@@ -62,6 +62,9 @@ struct station_view_data {
   std::optional<setup_record> setup;
   std::optional<fix> last_fix;
   std::optional<drivers::identity> instrument;
+  // What the station waits for that only a person can give (empty when nothing), e.g. a target
+  // to search when its configuration lists none.
+  std::string attention;
 };
 
 class station : public std::enable_shared_from_this<station> {
@@ -147,6 +150,7 @@ class station : public std::enable_shared_from_this<station> {
   int target_failures_ = 0;
   int setup_failures_ = 0;
   bool register_now_ = false;
+  bool said_no_target_ = false;  // the "no target to search" note was given
   std::int64_t setup_id_ = 0;
   bool reacquiring_ = false;
   std::size_t target_index_ = 0;

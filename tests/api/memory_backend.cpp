@@ -153,6 +153,7 @@ result<station_view> memory_backend::station(std::string_view id) {
     if (f.station == v.id) v.last_fix = f;
   }
   if (v.id == "s1") v.instrument = drivers::identity{"TS60-GYRO", "880123", "3.1.0"};
+  if (v.id == "s2") v.attention = "no target to search";
   return v;
 }
 

@@ -60,7 +60,9 @@ TEST_F(rest, stations_and_one_station) {
   EXPECT_DOUBLE_EQ(j["setup"]["sigma"]["omega_arcsec"].get<double>(),
                    std::sqrt(1e-8) * 180.0 / std::acos(-1.0) * 3600.0);
   EXPECT_EQ(j["last_fix"], service::fix_to_json(memory_backend::make_fix("s1", "t1", 4)));
+  EXPECT_TRUE(j["attention"].is_null());
   EXPECT_TRUE(get("/stations/s2").json()["instrument"].is_null());
+  EXPECT_EQ(get("/stations/s2").json()["attention"], "no target to search");
   auto missing = get("/stations/nope");
   EXPECT_EQ(missing.status, 404u);
   EXPECT_EQ(missing.error_code(), "unknown_station");

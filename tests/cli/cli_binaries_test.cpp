@@ -226,6 +226,33 @@ TEST(CliBinaries, ServeCheckAndServeAgreeOnTheListenAddress) {
       << unresolved.err;
 }
 
+// --instrument takes a serial line as well as a TCP peer, validated like the file's keys.
+TEST(CliBinaries, AnInstrumentOnASerialLineFromTheCommandLine) {
+  const std::string config = GYRORTS_SOURCE_DIR "/tests/badinput/full_config.json";
+  const auto check = [&](const std::string& value) {
+    return run(
+        {GYRORTS_PATH, "serve", "--check", "--config", config, "--instrument", "face-1=" + value});
+  };
+  for (const char* good : {"serial:/dev/ttyUSB0", "serial:/dev/ttyUSB0@9600", "127.0.0.1:7201"}) {
+    const auto r = check(good);
+    EXPECT_EQ(r.status, 0) << good << ": " << r.err;
+    EXPECT_NE(r.out.find("configuration ok"), std::string::npos) << good << ": " << r.out;
+  }
+  const std::pair<const char*, const char*> bad[] = {
+      {"serial:", "--instrument/device"},
+      {"serial:@9600", "--instrument/device"},
+      {"serial:/dev/ttyUSB0@12", "--instrument/baud"},
+      {"serial:/dev/ttyUSB0@fast", "--instrument/baud"},
+      {"serial:/dev/ttyUSB0@", "--instrument/baud"},
+      {"127.0.0.1:0", "--instrument/port"},
+  };
+  for (const auto& [value, key] : bad) {
+    const auto r = check(value);
+    EXPECT_EQ(r.status, 2) << value;
+    EXPECT_NE(r.err.find(key), std::string::npos) << value << ": " << r.err;
+  }
+}
+
 // The operation failing is exit 1: no instrument, no database.
 TEST(CliBinaries, FailedOperationExitsOne) {
   std::uint16_t port = 0;

@@ -291,6 +291,33 @@ TEST(Station, TheAutomaticModeSetsUpAndTracksWithoutAnOperator) {
     if (e.type == service::station_event::kind::command) EXPECT_EQ(e.role, "auto") << e.reason;
 }
 
+// A station without a target in its configuration, set up in automatic mode, says once (an event,
+// and its view while it waits) that it has no target to search; an instruction with a target ends
+// the wait.
+TEST(Station, AStationWithoutTargetsSaysOnceThatItHasNoTargetToSearch) {
+  station_rig r;
+  r.config.targets.clear();
+  r.config.automatic = true;
+  r.start();
+  ASSERT_TRUE(r.reach(st::set_up)) << joined(r.transitions());
+  const auto notes = [&] {
+    return std::count_if(r.events.begin(), r.events.end(), [](const service::station_event& e) {
+      return e.type == service::station_event::kind::fault &&
+             e.reason.find("no target to search") != std::string::npos;
+    });
+  };
+  ASSERT_TRUE(r.run_until([&] { return notes() == 1; }));
+  EXPECT_NE(r.station->view().attention.find("no target to search"), std::string::npos);
+  // Waiting longer, and setting up again, says nothing more.
+  ASSERT_TRUE(r.command("moved"));
+  ASSERT_TRUE(r.reach(st::set_up, std::chrono::milliseconds(10000))) << joined(r.transitions());
+  r.run_until([] { return false; }, std::chrono::milliseconds(100));
+  EXPECT_EQ(notes(), 1);
+  ASSERT_TRUE(r.command("search_target", std::string("face-1")));
+  ASSERT_TRUE(r.run_until([&] { return r.state() != st::searching_target; }));
+  EXPECT_TRUE(r.station->view().attention.empty());
+}
+
 // Shutdown cancels the job in progress instead of waiting for it: a search that would take a minute
 // ends at once, and shutdown returns with it.
 TEST(Station, ShutdownCancelsASearchInProgressAndReturnsWhenTheJobHasEnded) {

@@ -189,6 +189,8 @@ TEST(MigrationsDir, FlagThenEnvironment) {
   EXPECT_EQ(service::store::locate_migrations_dir(fs::path("/x/y")), fs::path("/x/y"));
   ::setenv("GYRORTS_MIGRATIONS_DIR", "/from/env", 1);
   EXPECT_EQ(service::store::locate_migrations_dir(std::nullopt), fs::path("/from/env"));
+  // The flag wins over the environment (docs/configuration.md, "Precedence").
+  EXPECT_EQ(service::store::locate_migrations_dir(fs::path("/from/flag")), fs::path("/from/flag"));
   ::unsetenv("GYRORTS_MIGRATIONS_DIR");
   // The test executable lives in <build>/tests/store: three levels below the source tree's root
   // only when the build directory is inside it; either way the result holds a 0001 migration or
