@@ -109,7 +109,9 @@ asio::awaitable<result<void>> geocom_client::reconnect() {
 
 asio::awaitable<result<void>> geocom_client::do_connect() {
   close();
-  co_return co_await link_.open(config_);
+  auto opened = co_await link_.open(config_);
+  if (opened) ++links_opened_;
+  co_return opened;
 }
 
 asio::awaitable<result<void>> geocom_client::do_reconnect() {

@@ -58,6 +58,9 @@ class geocom_client {
                                                    std::chrono::milliseconds timeout);
 
   std::uint64_t stale_discarded() const noexcept { return core_.stale_discarded(); }
+  // How often a link has been opened (by connect(), reconnect() or a call that reopened it): a
+  // change tells the caller that the instrument's volatile settings may be gone.
+  std::uint64_t links_opened() const noexcept { return links_opened_; }
   std::uint64_t lines_rejected() const noexcept { return core_.lines_rejected(); }
   std::uint16_t last_trid() const noexcept { return core_.last_trid(); }
   // The transaction id the next call uses (0..32767), e.g. to continue another session's count.
@@ -75,8 +78,9 @@ class geocom_client {
 
   executor_type strand_;
   config config_;
-  link_stream link_;       // the TCP socket or the serial port
-  transaction_core core_;  // trids, framing, stale replies: everything but the I/O
+  link_stream link_;  // the TCP socket or the serial port
+  transaction_core core_;
+  std::uint64_t links_opened_ = 0;  // trids, framing, stale replies: everything but the I/O
   turn_channel turn_;
 };
 

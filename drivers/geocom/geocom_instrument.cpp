@@ -17,6 +17,20 @@ namespace gyrorts::geocom {
 namespace asio = boost::asio;
 using std::chrono::steady_clock;
 
+namespace {
+edm_mode_code edm_code(drivers::edm_mode mode) {
+  switch (mode) {
+    case drivers::edm_mode::single_standard:
+      return edm_mode_code::single_standard;
+    case drivers::edm_mode::single_fast:
+      return edm_mode_code::single_fast;
+    case drivers::edm_mode::tracking_continuous:
+      return edm_mode_code::cont_dynamic;
+  }
+  return edm_mode_code::single_standard;
+}
+}  // namespace
+
 geocom_instrument::geocom_instrument(asio::any_io_executor executor, config settings)
     : client_(std::move(executor), std::move(settings)), times_(client_.settings().latency) {}
 
@@ -24,6 +38,8 @@ template <class Parser>
 auto geocom_instrument::typed(request message, std::chrono::milliseconds timeout, Parser parse)
     -> asio::awaitable<decltype(parse(std::declval<const reply&>()))> {
   using out = decltype(parse(std::declval<const reply&>()));
+  if (auto settled = co_await settle(); !settled)
+    co_return out(boost::system::in_place_error, settled.error());
   auto answered = co_await client_.call(std::move(message), timeout);
   if (!answered) co_return out(boost::system::in_place_error, answered.error());
   co_return parse(answered->message);
@@ -46,11 +62,45 @@ asio::awaitable<result<void>> geocom_instrument::connect() {
   if (!opened) co_return opened;
   tracking_ = false;
   times_.reset();
-  const auto& cfg = client_.settings();
-  if (cfg.double_precision >= 0) {
-    co_return co_await simple(com_set_double_precision_request(cfg.double_precision),
-                              cfg.timeout.normal);
+  co_return co_await apply_settings();
+}
+
+asio::awaitable<result<void>> geocom_instrument::settle() {
+  if (applying_) co_return result<void>{};  // the settings' own requests
+  if (!client_.is_open()) {
+    if (client_.settings().reconnect_attempts <= 0) {
+      co_return make_error_code(client_errc::not_connected);
+    }
+    auto opened = co_await client_.reconnect();
+    if (!opened) co_return opened;
+    tracking_ = false;  // a new link: whatever tracking ran on the old one is not known
   }
+  if (settings_sent_for_ == std::pair{client_.links_opened(), times_.restarts()}) {
+    co_return result<void>{};
+  }
+  co_return co_await apply_settings();
+}
+
+asio::awaitable<result<void>> geocom_instrument::apply_settings() {
+  applying_ = true;
+  struct lowered_when_done {
+    bool& flag;
+    ~lowered_when_done() { flag = false; }
+  } done{applying_};
+  const auto& cfg = client_.settings();
+  const auto t = cfg.timeout.normal;
+  if (cfg.double_precision >= 0) {
+    if (auto r = co_await simple(com_set_double_precision_request(cfg.double_precision), t); !r)
+      co_return r;
+  }
+  if (prism_constant_) {
+    if (auto r = co_await simple(tmc_set_prism_corr_request(*prism_constant_), t); !r) co_return r;
+  }
+  if (edm_mode_) {
+    if (auto r = co_await simple(tmc_set_edm_mode_request(edm_code(*edm_mode_)), t); !r)
+      co_return r;
+  }
+  settings_sent_for_ = {client_.links_opened(), times_.restarts()};
   co_return result<void>{};
 }
 
@@ -190,6 +240,7 @@ asio::awaitable<result<drivers::measurement>> geocom_instrument::measure() {
         tmc_do_measure_request(measure_prg::def_dist, incline_prg::automatic), cfg.timeout.normal);
     if (!started) co_return started.error();
   }
+  if (auto settled = co_await settle(); !settled) co_return settled.error();
   auto answered =
       co_await client_.call(tmc_get_full_meas_request(cfg.meas_wait, incline_prg::automatic),
                             cfg.timeout.measure + cfg.meas_wait);
@@ -235,23 +286,16 @@ asio::awaitable<result<void>> geocom_instrument::stop_tracking() {
 }
 
 asio::awaitable<result<void>> geocom_instrument::set_prism_constant(double metres) {
-  co_return co_await simple(tmc_set_prism_corr_request(metres), client_.settings().timeout.normal);
+  auto r = co_await simple(tmc_set_prism_corr_request(metres), client_.settings().timeout.normal);
+  if (r) prism_constant_ = metres;
+  co_return r;
 }
 
 asio::awaitable<result<void>> geocom_instrument::set_edm_mode(drivers::edm_mode mode) {
-  edm_mode_code code = edm_mode_code::single_standard;
-  switch (mode) {
-    case drivers::edm_mode::single_standard:
-      code = edm_mode_code::single_standard;
-      break;
-    case drivers::edm_mode::single_fast:
-      code = edm_mode_code::single_fast;
-      break;
-    case drivers::edm_mode::tracking_continuous:
-      code = edm_mode_code::cont_dynamic;
-      break;
-  }
-  co_return co_await simple(tmc_set_edm_mode_request(code), client_.settings().timeout.normal);
+  auto r =
+      co_await simple(tmc_set_edm_mode_request(edm_code(mode)), client_.settings().timeout.normal);
+  if (r) edm_mode_ = mode;
+  co_return r;
 }
 
 }  // namespace gyrorts::geocom

@@ -10,9 +10,14 @@
 
 #include <boost/asio/any_io_executor.hpp>
 
+#include <optional>
+#include <utility>
+
 namespace gyrorts::geocom {
 
-// Every operation is a short sequence of RPCs (see docs/geocom.md, "Operations"). Run its
+// Every operation is a short sequence of RPCs (see docs/geocom.md, "Operations"). The settings
+// the service relies on (double precision, prism constant, EDM mode) are sent again whenever the
+// link was opened anew or the instrument restarted, before the next request. Run its
 // coroutines on executor() (the client's strand). Warnings (rc severity warning) do not fail an
 // operation; measure() reports them in measurement::warning. Search windows are given
 // as half-widths; GeoCOM's search ranges are full widths, so they are sent doubled.
@@ -59,10 +64,21 @@ class geocom_instrument final : public drivers::instrument {
   auto typed(request message, std::chrono::milliseconds timeout, Parser parse)
       -> boost::asio::awaitable<decltype(parse(std::declval<const reply&>()))>;
   boost::asio::awaitable<void> pause(std::chrono::milliseconds delay);
+  // Before every request: a link that is down is opened again, and on a link opened since the
+  // settings were last sent (or an instrument that restarted since), the settings are sent again.
+  boost::asio::awaitable<drivers::result<void>> settle();
+  // Sends every setting the service relies on: double precision, and the prism constant and EDM
+  // mode last set.
+  boost::asio::awaitable<drivers::result<void>> apply_settings();
 
   geocom_client client_;
   time_mapper times_;
   bool tracking_ = false;
+  // The volatile settings, as last set through this object, and when they were last sent.
+  std::optional<double> prism_constant_;
+  std::optional<drivers::edm_mode> edm_mode_;
+  std::pair<std::uint64_t, std::uint64_t> settings_sent_for_{0, 0};  // links opened, restarts
+  bool applying_ = false;
 };
 
 }  // namespace gyrorts::geocom

@@ -83,15 +83,30 @@ void parse_link(const field_reader& r, instrument_config& in) {
     throw config_error(r.key_of("parity"), "must be none, even or odd");
 }
 
+}  // namespace
+
+std::span<const instrument_timeout_key> instrument_timeout_keys() {
+  static constexpr instrument_timeout_key keys[] = {
+      {"request_timeout_ms", &instrument_timeouts::request},
+      {"measure_timeout_ms", &instrument_timeouts::measure},
+      {"search_timeout_ms", &instrument_timeouts::search},
+      {"power_search_timeout_ms", &instrument_timeouts::power_search},
+      {"levelling_timeout_ms", &instrument_timeouts::levelling},
+      {"north_seek_timeout_ms", &instrument_timeouts::north_seek},
+  };
+  return keys;
+}
+
+namespace {
+
 instrument_config parse_instrument(const field_reader& r) {
   instrument_config in;
   parse_link(r, in);
   in.latency = millis(r, "latency_ms", in.latency);
   if (r.has("tracking_latency_ms"))
     in.tracking_latency = millis(r, "tracking_latency_ms", in.latency);
-  in.request_timeout = millis(r, "request_timeout_ms", in.request_timeout);
-  in.search_timeout = millis(r, "search_timeout_ms", in.search_timeout);
-  in.north_seek_timeout = millis(r, "north_seek_timeout_ms", in.north_seek_timeout);
+  for (const auto& t : instrument_timeout_keys())
+    in.timeouts.*t.field = millis(r, t.key, in.timeouts.*t.field);
   in.angle_sigma_arcsec = r.number("angle_sigma_arcsec", in.angle_sigma_arcsec, 0.01, 100.0);
   in.distance_sigma_mm = r.number("distance_sigma_mm", in.distance_sigma_mm, 0.01, 100.0);
   in.distance_sigma_ppm = r.number("distance_sigma_ppm", in.distance_sigma_ppm, 0.0, 100.0);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -56,6 +57,24 @@ struct target_config {
   std::optional<double> expected_northing, expected_easting, expected_height;
 };
 
+// How long the service waits for each kind of instrument operation: one key per operation
+// (instrument.<name>_timeout_ms), read through instrument_timeout_keys(); docs/configuration.md
+// lists the same table.
+struct instrument_timeouts {
+  std::chrono::milliseconds request{3000};        // settings, queries, starting a measurement
+  std::chrono::milliseconds measure{10000};       // one measurement's reply
+  std::chrono::milliseconds search{30000};        // ATR search, fine adjust, positioning, lock-in
+  std::chrono::milliseconds power_search{60000};  // one PowerSearch sweep
+  std::chrono::milliseconds levelling{180000};    // a whole levelling (started, then polled)
+  std::chrono::milliseconds north_seek{600000};   // a whole gyro north seek (started, then polled)
+};
+
+struct instrument_timeout_key {
+  const char* key;  // under stations[].instrument
+  std::chrono::milliseconds instrument_timeouts::*field;
+};
+std::span<const instrument_timeout_key> instrument_timeout_keys();
+
 struct instrument_config {
   std::string transport = "tcp";  // "tcp" or "serial"
   std::string host = "127.0.0.1";
@@ -65,9 +84,7 @@ struct instrument_config {
   std::string parity = "none";            // none, even, odd
   std::chrono::milliseconds latency{20};  // reply latency subtracted when no instrument time
   std::optional<std::chrono::milliseconds> tracking_latency;  // in tracking; unset: latency
-  std::chrono::milliseconds request_timeout{3000};
-  std::chrono::milliseconds search_timeout{30000};
-  std::chrono::milliseconds north_seek_timeout{600000};
+  instrument_timeouts timeouts;
   double angle_sigma_arcsec = 0.5;
   double distance_sigma_mm = 0.6;
   double distance_sigma_ppm = 1.0;

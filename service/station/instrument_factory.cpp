@@ -17,14 +17,17 @@ geocom::config geocom_config_of(const station_config& s) {
                                                   : geocom::parity::none;
   o.latency = s.instrument.latency;
   o.tracking_latency = s.instrument.tracking_latency;
-  o.timeout.normal = s.instrument.request_timeout;
-  o.timeout.positioning = s.instrument.search_timeout;
-  o.timeout.fine_adjust = s.instrument.search_timeout;
-  o.timeout.search = s.instrument.search_timeout;
-  o.timeout.power_search = 2 * s.instrument.search_timeout;
-  o.timeout.lock_in = s.instrument.search_timeout;
-  o.timeout.north_seek = s.instrument.north_seek_timeout;
-  o.timeout.levelling = s.instrument.north_seek_timeout;
+  // One key per operation (docs/configuration.md, the instrument's *_timeout_ms keys).
+  const auto& t = s.instrument.timeouts;
+  o.timeout.normal = t.request;
+  o.timeout.measure = t.measure;
+  o.timeout.positioning = t.search;
+  o.timeout.fine_adjust = t.search;
+  o.timeout.search = t.search;
+  o.timeout.lock_in = t.search;
+  o.timeout.power_search = t.power_search;
+  o.timeout.levelling = t.levelling;
+  o.timeout.north_seek = t.north_seek;
   return o;
 }
 

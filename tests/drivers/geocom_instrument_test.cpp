@@ -285,5 +285,38 @@ TEST(GeocomInstrument, VendorFailureAndLevellingTimeout) {
   EXPECT_GE(polls, 2);
 }
 
+// A link that dropped is opened again before the next request, and the settings the service
+// relies on go first on the new link: double precision, the prism constant and the EDM mode last
+// set.
+TEST(GeocomInstrument, TheSettingsAreSentAgainOnEveryNewLink) {
+  asio::io_context io;
+  fake_instrument fake;
+  int lock_reads = 0;
+  scripted_peer peer(io, [&](const seen_request& r) -> std::vector<step> {
+    // The first lock status read hangs up instead of answering: the link drops.
+    if (r.parsed.rpc == rpc::mot_read_lock_status && lock_reads++ == 0) return {{"", 0ms, true}};
+    return fake(r);
+  });
+  auto cfg = fast_config(peer.port());
+  cfg.double_precision = 9;
+  geocom_instrument inst(io.get_executor(), cfg);
+  run(io, inst, [&]() -> asio::awaitable<void> {
+    EXPECT_TRUE(co_await inst.connect());
+    EXPECT_TRUE(co_await inst.set_prism_constant(0.0175));
+    EXPECT_TRUE(co_await inst.set_edm_mode(drivers::edm_mode::tracking_continuous));
+    EXPECT_FALSE(co_await inst.lock_status());  // the link drops under it
+    EXPECT_FALSE(inst.is_connected());
+    EXPECT_TRUE(co_await inst.lock_status());  // on a new link
+  });
+  std::vector<std::string> second;
+  for (const auto& r : peer.requests())
+    if (r.connection == 1) second.push_back(r.wire.substr(0, r.wire.find(',', 5)));
+  // COM_SetDoublePrecision, TMC_SetPrismCorr, TMC_SetEdmMode, then the request itself
+  // (MOT_ReadLockStatus), each with its own transaction id.
+  const std::vector<std::string> expected{"%R1Q,107", "%R1Q,2024", "%R1Q,2020", "%R1Q,6021"};
+  EXPECT_EQ(second, expected);
+  EXPECT_EQ(peer.connections(), 2);
+}
+
 }  // namespace
 }  // namespace gyrorts::geocom

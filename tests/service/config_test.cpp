@@ -1,8 +1,13 @@
 // config_test.cpp: the shipped configs load; every kind of bad value is refused naming its key.
 #include "service/config/config.hpp"
+#include "service/station/instrument_factory.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 namespace gyrorts::service {
 namespace {
@@ -52,6 +57,43 @@ TEST(Config, TheSiteBlockHasTheScenesLimits) {
   doc = minimal();
   doc["site"]["mean_height"] = -11000.0;
   EXPECT_EQ(error_key(doc), "<no error>");
+}
+
+// Each instrument timeout has its own key, its default is the one docs/configuration.md gives, and
+// it reaches the GeoCOM client's matching timeouts (and only those).
+TEST(Config, EachInstrumentTimeoutHasItsKeyItsDocumentedDefaultAndItsOperation) {
+  std::ifstream doc_file(std::string(GYRORTS_SOURCE_DIR) + "/docs/configuration.md");
+  std::stringstream doc;
+  doc << doc_file.rdbuf();
+  const auto defaults = parse_config(minimal()).stations.at(0).instrument.timeouts;
+  ASSERT_EQ(instrument_timeout_keys().size(), 6u);
+  for (const auto& t : instrument_timeout_keys()) {
+    const std::regex row("\\| `instrument\\." + std::string(t.key) + "` \\| `([0-9]+)` \\|");
+    std::smatch m;
+    const std::string text = doc.str();
+    ASSERT_TRUE(std::regex_search(text, m, row)) << t.key << " is not in docs/configuration.md";
+    EXPECT_EQ((defaults.*t.field).count(), std::stoll(m[1].str())) << t.key;
+  }
+
+  auto with = minimal();
+  auto& in = with["stations"][0]["instrument"];
+  in["request_timeout_ms"] = 1001;
+  in["measure_timeout_ms"] = 1002;
+  in["search_timeout_ms"] = 1003;
+  in["power_search_timeout_ms"] = 1004;
+  in["levelling_timeout_ms"] = 1005;
+  in["north_seek_timeout_ms"] = 1006;
+  const auto g = geocom_config_of(parse_config(with).stations.at(0)).timeout;
+  using ms = std::chrono::milliseconds;
+  EXPECT_EQ(g.normal, ms(1001));
+  EXPECT_EQ(g.measure, ms(1002));
+  EXPECT_EQ(g.search, ms(1003));
+  EXPECT_EQ(g.fine_adjust, ms(1003));
+  EXPECT_EQ(g.positioning, ms(1003));
+  EXPECT_EQ(g.lock_in, ms(1003));
+  EXPECT_EQ(g.power_search, ms(1004));
+  EXPECT_EQ(g.levelling, ms(1005));
+  EXPECT_EQ(g.north_seek, ms(1006));
 }
 
 TEST(Config, BadValuesNameTheirKey) {
