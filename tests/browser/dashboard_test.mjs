@@ -93,8 +93,7 @@ try {
   page.on('pageerror', (e) => pageErrors.push(e.message));
 
   // 1. The page loads; the token moves from the URL into session storage.
-  // A short trail cap, so that the trail no longer starts at seq 1 when the reload comes (the
-  // stream cannot replay seq 1: since=0 means "live only").
+  // A short trail cap: the reload below must bring back a trail that starts after seq 1.
   await page.goto(`${system.base}/?access_token=${OPERATOR}&trail=10&trail_points=5`);
   await page.waitForSelector('body[data-ready="true"]', {timeout: 30000});
   check('page loads', (await page.title()).includes('gyrorts'));
@@ -230,6 +229,21 @@ try {
   const text = await notice.textContent();
   check('the 409 message is shown', /Refused: station rts-1 is in state/.test(text), text);
   await stale.close();
+
+  // 7. A first visit whose trail reaches back to the station's first fix replays seq 1 as well
+  // (the stream's since=0 replays from the first fix; only a stream without since is live only).
+  const whole = await context.newPage();
+  whole.on('pageerror', (e) => pageErrors.push(e.message));
+  await whole.goto(`${system.base}/?access_token=${OPERATOR}&trail=240&trail_points=50000`);
+  await whole.waitForSelector('body[data-ready="true"]', {timeout: 30000});
+  const fromTheStart = await until('the whole trail on a first visit', async () => {
+    const t = await trail(whole);
+    return t.points > 0 ? t : null;
+  }, {timeoutMs: 15000});
+  check(
+      'a trail that starts at the first fix comes back whole', fromTheStart.first === 1,
+      `${fromTheStart.points} points from #${fromTheStart.first}`);
+  await whole.close();
 
   check('no script errors on the page', pageErrors.length === 0, pageErrors.join('; '));
 } catch (e) {

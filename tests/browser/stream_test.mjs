@@ -65,11 +65,15 @@ test('the first connection replays from startSince, with the token on the URL', 
   store.clear();
 });
 
-test('since 0 asks for the live stream only', () => {
-  const {stream} = make({startSince: 0});
-  stream.start();
+test('no since asks for the live stream only; since 0 replays from the first fix', () => {
+  const live = make({startSince: null});
+  live.stream.start();
   assert.equal(sockets[0].url.searchParams.has('since'), false);
-  stream.stop();
+  live.stream.stop();
+  const all = make({startSince: 0});
+  all.stream.start();
+  assert.equal(sockets[0].url.searchParams.get('since'), '0');
+  all.stream.stop();
 });
 
 test('duplicates and older seqs are dropped', () => {

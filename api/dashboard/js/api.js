@@ -88,11 +88,12 @@ export async function probeRole(stationId) {
   }
 }
 
-// The URL of the stream of one station, replaying the fixes after `since` (0: live only).
+// The URL of the stream of one station, replaying the fixes after `since` (0: from the first;
+// null: live only).
 export function streamUrl(station, since) {
   const proto = window.location.protocol === 'https:' ? 'wss:' : 'ws:';
   const q = new URLSearchParams({station});
-  if (since > 0) q.set('since', String(since));
+  if (since !== null && since !== undefined) q.set('since', String(since));
   const token = getToken();
   if (token) q.set('access_token', token);
   return `${proto}//${window.location.host}${BASE}/stream?${q}`;

@@ -101,13 +101,13 @@ function startStation(view) {
     session.forgetPosition(view.id);  // the service started afresh: its seqs went back
     pos = null;
   }
-  let since = 0;
+  let since = null;  // live only
   let fallback = serverLast;
   if (pos) {
-    since = Math.max(1, pos.from - 1);  // since=0 would mean live only
+    since = Math.max(0, pos.from - 1);  // the whole trail again (0: from the first fix)
     fallback = pos.last;
   } else if (serverLast > 0) {
-    since = Math.max(1, serverLast - opts.trailCap);  // show the recent trail at once
+    since = Math.max(0, serverLast - opts.trailCap);  // show the recent trail at once
   }
   const stream = new StationStream(view.id, {
     startSince: since,

@@ -10,11 +10,12 @@ const REWIND_AFTER = 30;     // this many old seqs in a row: the numbering start
 
 // Callbacks: onFix(fix, live) (live: false for what looks like the replay burst), onState(message),
 // onStatus({phase, detail, retryAt}), onRewind() when the service's sequence numbers went back (it
-// started afresh without a database). `startSince` is where the first connection replays from;
+// started afresh without a database). `startSince` is where the first connection replays from
+// (the fixes with a greater seq; null: live only);
 // later ones resume after the newest seq taken in. Duplicates (seq not above the newest) are
 // dropped here.
 export class StationStream {
-  constructor(station, {startSince = 0, fallbackSince = 0, onFix, onState, onStatus, onRewind}) {
+  constructor(station, {startSince = null, fallbackSince = null, onFix, onState, onStatus, onRewind}) {
     this.station = station;
     this.lastSeq = 0;
     this.nextSince = startSince;
@@ -81,12 +82,12 @@ export class StationStream {
       return;
     }
     this.ws = ws;
-    this.status('connecting', since > 0 ? `replay after #${since}` : 'live');
+    this.status('connecting', since !== null ? `replay after #${since}` : 'live');
     ws.onopen = () => {
       if (ws !== this.ws) return;
       this.opened = performance.now();
       this.attempt = 0;
-      const what = since > 0 ? `resumed after #${since}` : '';
+      const what = since !== null ? `resumed after #${since}` : '';
       this.status('live', [what, this.note].filter(Boolean).join(' · '));
     };
     ws.onmessage = (ev) => {
