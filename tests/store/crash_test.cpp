@@ -2,13 +2,13 @@
 // journal: everything that reached the journal (or the database) is stored, exactly once.
 #include "service/store/fix_writer.hpp"
 #include "tests/store/test_support.hpp"
+#include "tests/support/child_process.hpp"
 
 #include <gtest/gtest.h>
 
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -26,46 +26,29 @@ struct crash_outcome {
 // Runs store_crash_helper until it reports `durable_target` durable fixes, then SIGKILLs it.
 crash_outcome run_and_kill(const std::string& url, const std::string& journal_dir,
                            std::size_t capacity, long period_us, std::uint64_t durable_target) {
-  int out[2];
-  if (::pipe(out) != 0) throw std::runtime_error("pipe failed");
-  const std::string cap = std::to_string(capacity), period = std::to_string(period_us);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::dup2(out[1], STDOUT_FILENO);
-    ::close(out[0]);
-    ::close(out[1]);
-    ::execl(STORE_CRASH_HELPER, STORE_CRASH_HELPER, url.c_str(), journal_dir.c_str(), cap.c_str(),
-            period.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  FILE* in = ::fdopen(out[0], "r");
+  test::child_process helper({.argv = {STORE_CRASH_HELPER, url, journal_dir,
+                                       std::to_string(capacity), std::to_string(period_us)}});
   crash_outcome o;
-  char line[128];
+  const auto take = [&o](const std::string& line) {
+    std::istringstream ls(line);
+    char kind = 0;
+    long long value = 0;
+    ls >> kind >> value;
+    if (kind == 's') o.last_submitted = value;
+    if (kind == 'd') o.last_durable = static_cast<std::uint64_t>(value);
+  };
   const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (std::fgets(line, sizeof line, in) != nullptr) {
-    std::istringstream ls(line);
-    char kind = 0;
-    long long value = 0;
-    ls >> kind >> value;
-    if (kind == 's') o.last_submitted = value;
-    if (kind == 'd') o.last_durable = static_cast<std::uint64_t>(value);
-    if (o.last_durable >= durable_target || std::chrono::steady_clock::now() > deadline) break;
+  while (o.last_durable < durable_target) {
+    const auto line = helper.read_line(
+        std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+    if (!line) break;
+    take(*line);
   }
-  ::kill(pid, SIGKILL);
-  // What the child printed before the kill landed still counts: drain the pipe.
-  while (std::fgets(line, sizeof line, in) != nullptr) {
-    std::istringstream ls(line);
-    char kind = 0;
-    long long value = 0;
-    ls >> kind >> value;
-    if (kind == 's') o.last_submitted = value;
-    if (kind == 'd') o.last_durable = static_cast<std::uint64_t>(value);
-  }
-  std::fclose(in);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "status " << status;
+  helper.send_signal(SIGKILL);
+  // What the child printed before the kill landed still counts: read its stdout to the end.
+  while (const auto line = helper.read_line(10s)) take(*line);
+  EXPECT_TRUE(helper.wait(10s)) << "the helper outlived SIGKILL by 10 s";
+  EXPECT_EQ(helper.terminating_signal(), SIGKILL) << "exit status " << helper.exit_status();
   return o;
 }
 
