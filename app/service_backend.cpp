@@ -179,16 +179,24 @@ asio::awaitable<result<nlohmann::json>> service_backend::analysis(const analysis
   if (fixes->empty())
     co_return failure(errc::invalid_value, "no fixes of target \"" + query.target + "\" in range");
   // The control point the distances refer to: the first one of the station that measured it.
+  // Without one there is no relative error to give (as `gyrorts report` refuses it too).
   const auto cat = nodes_.items();
-  geo::grid_point cp{};
+  const std::string& station = fixes->front().station;
+  std::optional<geo::grid_point> cp;
   for (const auto& s : nodes_.config().stations)
-    if (s.id == fixes->front().station)
+    if (s.id == station && !s.control_points.empty())
       if (const auto* c = cat->control_point(s.control_points.front()))
-        cp = {c->northing, c->easting, c->height};
+        cp = geo::grid_point{c->northing, c->easting, c->height};
+  if (!cp)
+    co_return failure(errc::invalid_value,
+                      "no control point is known for station \"" + station +
+                          "\", which measured \"" + query.target +
+                          "\": the relative error refers to the station's first control point, and "
+                          "the configuration has none for it");
   std::vector<geo::grid_point> positions;
   positions.reserve(fixes->size());
   for (const auto& f : *fixes) positions.push_back(f.position);
-  co_return service::to_json(service::analyse_track(query.target, positions, *query.truth, cp));
+  co_return service::to_json(service::analyse_track(query.target, positions, *query.truth, *cp));
 }
 
 asio::awaitable<result<std::vector<service::fix>>> service_backend::fixes_since(

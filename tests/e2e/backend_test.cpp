@@ -2,6 +2,8 @@
 // gyrorts-sim and PostgreSQL: REST, auth, commands, set-ups, events, tracks, analysis, replay.
 #include "tests/e2e/e2e_harness.hpp"
 
+#include <pqxx/pqxx>
+
 #include <cmath>
 #include <map>
 #include <set>
@@ -222,6 +224,35 @@ TEST(E2EBackend, SetupsEventsTracksAndAnalysisFromPostgres) {
   EXPECT_NEAR(a["rmse_height"].get<double>(), std::sqrt(sh / n), 1e-9);
   // 4" of gyro constant error and 15" of run scatter at about 40 m: centimetres at most.
   EXPECT_LT(a["rmse_3d"].get<double>(), 0.03) << analysis.body;
+
+  // The same fixes stored an hour earlier under a station the configuration does not know (a
+  // station since removed from the file, say): the first fix of the target is that station's, it
+  // has no control point to refer the error to, so 422 naming the station.
+  {
+    pqxx::connection c(site.options.url);
+    pqxx::work tx(c);
+    tx.exec_params(
+        "INSERT INTO fixes (station, seq, target, setup_id, measured_at, received_at, hz, v, "
+        "slope, "
+        "northing, easting, height, covariance, velocity, smoothed_northing, smoothed_easting, "
+        "smoothed_height, quality, geom) SELECT 'ghost-station', seq, target, setup_id, "
+        "measured_at - interval '1 hour', received_at - interval '1 hour', hz, v, slope, northing, "
+        "easting, height, covariance, velocity, "
+        "smoothed_northing, smoothed_easting, smoothed_height, quality, geom FROM fixes WHERE "
+        "station = $1",
+        site.station);
+    tx.commit();
+  }
+  const auto ghost = http_get(port, "/api/v1/analysis?target=" + site.target + query, viewer_token);
+  EXPECT_EQ(ghost.status, 422) << ghost.body;
+  EXPECT_NE(ghost.body.find("ghost-station"), std::string::npos) << ghost.body;
+  EXPECT_NE(ghost.body.find("control point"), std::string::npos) << ghost.body;
+  {
+    pqxx::connection c(site.options.url);
+    pqxx::work tx(c);
+    tx.exec("DELETE FROM fixes WHERE station = 'ghost-station'");
+    tx.commit();
+  }
   EXPECT_EQ(site.serve->stop(), 0);
 }
 
