@@ -18,6 +18,7 @@ gyrorts_add_test(sim_integration_tests LABEL integration TIMEOUT 600
     sim_client_test.cpp
     sim_fault_test.cpp
     sim_protocol_test.cpp
+    sim_settings_test.cpp
   LIBS gyrorts_sim gyrorts_drivers gyrorts_test_http)
 target_compile_definitions(sim_integration_tests PRIVATE
   GYRORTS_SIM_PATH="$<TARGET_FILE:gyrorts-sim>")
