@@ -38,8 +38,9 @@ template <class Parser>
 auto geocom_instrument::typed(request message, std::chrono::milliseconds timeout, Parser parse)
     -> asio::awaitable<decltype(parse(std::declval<const reply&>()))> {
   using out = decltype(parse(std::declval<const reply&>()));
-  if (auto settled = co_await settle(); !settled)
-    co_return out(boost::system::in_place_error, settled.error());
+  if (!settled()) {
+    if (auto r = co_await settle(); !r) co_return out(boost::system::in_place_error, r.error());
+  }
   auto answered = co_await client_.call(std::move(message), timeout);
   if (!answered) co_return out(boost::system::in_place_error, answered.error());
   co_return parse(answered->message);
@@ -63,6 +64,11 @@ asio::awaitable<result<void>> geocom_instrument::connect() {
   tracking_ = false;
   times_.reset();
   co_return co_await apply_settings();
+}
+
+bool geocom_instrument::settled() const noexcept {
+  return applying_ || (client_.is_open() &&
+                       settings_sent_for_ == std::pair{client_.links_opened(), times_.restarts()});
 }
 
 asio::awaitable<result<void>> geocom_instrument::settle() {
@@ -240,7 +246,9 @@ asio::awaitable<result<drivers::measurement>> geocom_instrument::measure() {
         tmc_do_measure_request(measure_prg::def_dist, incline_prg::automatic), cfg.timeout.normal);
     if (!started) co_return started.error();
   }
-  if (auto settled = co_await settle(); !settled) co_return settled.error();
+  if (!settled()) {
+    if (auto r = co_await settle(); !r) co_return r.error();
+  }
   auto answered =
       co_await client_.call(tmc_get_full_meas_request(cfg.meas_wait, incline_prg::automatic),
                             cfg.timeout.measure + cfg.meas_wait);

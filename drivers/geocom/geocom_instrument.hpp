@@ -67,6 +67,8 @@ class geocom_instrument final : public drivers::instrument {
   // Before every request: a link that is down is opened again, and on a link opened since the
   // settings were last sent (or an instrument that restarted since), the settings are sent again.
   boost::asio::awaitable<drivers::result<void>> settle();
+  // Nothing for settle() to do (checked without a coroutine: the common case of every request).
+  bool settled() const noexcept;
   // Sends every setting the service relies on: double precision, and the prism constant and EDM
   // mode last set.
   boost::asio::awaitable<drivers::result<void>> apply_settings();

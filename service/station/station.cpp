@@ -107,9 +107,11 @@ void station::update_view() {
   view_.state = state_;
   view_.automatic = automatic_;
   view_.target = current_target_id();
-  view_.attention = state_ == station_state::set_up && automatic_ && current_target_id().empty()
-                        ? no_target_note
-                        : std::string();
+  view_.attention = waits_without_target() ? no_target_note : std::string();
+}
+
+bool station::waits_without_target() const {
+  return state_ == station_state::set_up && automatic_ && current_target_id().empty();
 }
 
 std::string station::current_target_id() const {
@@ -285,8 +287,7 @@ void station::on_entered() {
       return;
     default:
       // A state that waits for an instruction.
-      if (state_ == station_state::set_up && automatic_ && current_target_id().empty() &&
-          !said_no_target_) {
+      if (waits_without_target() && !said_no_target_) {
         // The automatic mode has nothing to do here; say why once, not at every set-up.
         said_no_target_ = true;
         publish_fault(no_target_note);

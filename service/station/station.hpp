@@ -108,6 +108,8 @@ class station : public std::enable_shared_from_this<station> {
   std::shared_ptr<const catalogue> items() const;
   std::string current_target_id() const;
   void update_view();
+  // Set up in automatic mode with no target to search: only a person can move the station on.
+  bool waits_without_target() const;
   bool is_link_error(const boost::system::error_code& ec) const;
   void fail_job(std::uint64_t generation, const boost::system::error_code& ec,
                 station_event_kind on_other, std::string what);
