@@ -15,12 +15,13 @@ ARG BINARIES=build
 FROM ${BASE} AS build
 # The packages scripts/bootstrap installs (tests/container checks that the two lists agree) but
 # those only the host's browser, e2e and container tests and the demo's stream line use, named on the next line:
-# host-only packages: chromium fonts-dejavu-core podman runc catatonit debootstrap python3-yaml faketime python3-websocket
+# host-only packages: chromium fonts-dejavu-core podman runc catatonit debootstrap python3-yaml faketime python3-websocket mosquitto mosquitto-clients gdal-bin geographiclib-tools
 ARG BUILD_PACKAGES="build-essential g++ cmake ninja-build pkg-config git ca-certificates \
   clang clang-format libclang-rt-14-dev \
   libboost1.81-dev \
   libeigen3-dev nlohmann-json3-dev libpqxx-dev libpq-dev \
   libproj-dev proj-data proj-bin \
+  libmosquitto-dev \
   libgtest-dev libgmock-dev googletest libbenchmark-dev \
   postgresql-15 postgresql-15-postgis-3 postgresql-client-15 \
   curl jq procps iproute2 python3"
