@@ -1,6 +1,7 @@
 // station_handlers.cpp: health, metrics, the OpenAPI document, stations, events and commands.
 #include "api/handlers.hpp"
 #include "api/openapi.hpp"
+#include "drivers/geocom/device_config.hpp"
 #include "service/hub/fix_json.hpp"
 
 #include <algorithm>
@@ -21,14 +22,26 @@ constexpr std::array<std::string_view, 13> known_commands{
     "reset"};
 
 nlohmann::json instrument_to_json(const drivers::identity& id) {
-  return {{"name", id.name}, {"serial", id.serial}, {"sw_version", id.sw_version}};
+  nlohmann::json j = {
+      {"name", id.name},
+      {"serial", id.serial},
+      {"sw_version", id.sw_version},
+      {"firmware", id.firmware.empty() ? nlohmann::json() : nlohmann::json(id.firmware)},
+      {"device_class", nullptr},
+      {"options", nullptr}};
+  if (id.device_class)
+    j["device_class"] = {{"code", *id.device_class},
+                         {"name", geocom::device_class_name(*id.device_class)}};
+  if (id.device_options) j["options"] = geocom::device_option_names(*id.device_options);
+  return j;
 }
 
 // In the configuration's words (stations[].gyro, stations[].levelling).
 nlohmann::json capabilities_to_json(const drivers::capabilities& c) {
   return {{"gyro", c.gyro ? "geocom-extension" : "none"},
           {"levelling", c.levelling_device ? "geocom-extension" : "compensator"},
-          {"power_search", c.power_search}};
+          {"power_search", c.power_search},
+          {"lock", c.lock}};
 }
 
 }  // namespace

@@ -30,7 +30,14 @@ const char* to_string(severity value);
 struct identity {
   std::string name;        // CSV_GetInstrumentName
   std::string serial;      // CSV_GetInstrumentNo
-  std::string sw_version;  // COM_GetSWVersion, "release.version.subversion"
+  std::string sw_version;  // COM_GetSWVersion: the GeoCOM interface's "release.version.subversion"
+  // CSV_GetSWVersion: the instrument's firmware, "release.version.subversion"; empty when the
+  // instrument does not answer it.
+  std::string firmware;
+  // CSV_GetDeviceConfig: the accuracy class and the bit set of fitted options (TPS_DEVICE_TYPE),
+  // when the instrument answers it.
+  std::optional<std::int64_t> device_class;
+  std::optional<std::uint32_t> device_options;
 };
 
 // What an instrument has beyond angles, distances and the ATR search, found by asking it at
@@ -39,6 +46,9 @@ struct capabilities {
   bool gyro = false;              // a north-seeking gyro (north_seek)
   bool levelling_device = false;  // a motorised levelling base (level, read_level)
   bool power_search = false;      // a wide search with a distance band (power_search)
+  // ATR lock, following the prism by itself (lock_in, start_tracking). Without it the driver
+  // sights the prism with the ATR before every measurement, at a lower rate.
+  bool lock = false;
 };
 
 struct level_status {

@@ -4,6 +4,7 @@ target_sources(gyrorts_drivers PRIVATE
   errc.cpp
   rpc.cpp
   rpc_com.cpp
+  device_config.cpp
   rpc_tmc.cpp
   rpc_aut.cpp
   rpc_bap_mot.cpp

@@ -12,6 +12,7 @@
 #include <boost/asio/use_awaitable.hpp>
 
 #include <cmath>
+#include <utility>
 
 namespace gyrorts::geocom {
 namespace asio = boost::asio;
@@ -24,6 +25,9 @@ constexpr std::int64_t ps_min_band_m = 10;
 constexpr std::int64_t ps_max_range_m = 400;
 // Without TMC_GetFullMeas, while tracking: the tilt with every this many measurements.
 constexpr std::uint64_t incline_every = 10;
+// Without a lock, the half-width of the sight before each measurement (AUT_FineAdjust's search
+// range, rad): 0.01 rad, 1.5 m at 150 m, wider than the shearer moves between two measurements.
+constexpr double sight_half_width = 0.01;
 
 edm_mode_code edm_code(drivers::edm_mode mode) {
   switch (mode) {
@@ -122,11 +126,27 @@ asio::awaitable<result<void>> geocom_instrument::apply_settings() {
 void geocom_instrument::close() {
   client_.close();
   tracking_ = false;
+  sighting_ = false;
 }
 
 bool geocom_instrument::is_connected() const {
   return client_.is_open();
 }
+
+namespace {
+// An answer the instrument may not have: nullopt for "not available", the error for any other.
+template <class T>
+result<std::optional<T>> optional_answer(result<T> answer) {
+  if (answer) return std::optional<T>(std::move(*answer));
+  if (answer.error() == drivers::instrument_condition::not_available)
+    return std::optional<T>(std::nullopt);
+  return result<std::optional<T>>(boost::system::in_place_error, answer.error());
+}
+
+std::string dotted(std::int64_t release, std::int64_t version, std::int64_t subversion) {
+  return std::to_string(release) + "." + std::to_string(version) + "." + std::to_string(subversion);
+}
+}  // namespace
 
 asio::awaitable<result<drivers::identity>> geocom_instrument::identify() {
   const auto t = client_.settings().timeout.normal;
@@ -136,9 +156,25 @@ asio::awaitable<result<drivers::identity>> geocom_instrument::identify() {
   if (!serial) co_return serial.error();
   auto sw = co_await typed(com_get_sw_version_request(), t, parse_com_get_sw_version);
   if (!sw) co_return sw.error();
-  co_return drivers::identity{name->name, std::to_string(serial->serial),
-                              std::to_string(sw->release) + "." + std::to_string(sw->version) +
-                                  "." + std::to_string(sw->subversion)};
+  drivers::identity id;
+  id.name = name->name;
+  id.serial = std::to_string(serial->serial);
+  id.sw_version = dotted(sw->release, sw->version, sw->subversion);
+  // The firmware and the fitted options: every family since the TPS1100 answers them, but an
+  // instrument that does not is still an instrument.
+  auto firmware =
+      optional_answer(co_await typed(csv_get_sw_version_request(), t, parse_csv_get_sw_version));
+  if (!firmware) co_return firmware.error();
+  if (*firmware)
+    id.firmware = dotted((*firmware)->release, (*firmware)->version, (*firmware)->subversion);
+  auto device = optional_answer(
+      co_await typed(csv_get_device_config_request(), t, parse_csv_get_device_config));
+  if (!device) co_return device.error();
+  if (*device) {
+    id.device_class = (*device)->device_class;
+    id.device_options = static_cast<std::uint32_t>((*device)->device_type);
+  }
+  co_return id;
 }
 
 namespace {
@@ -221,6 +257,11 @@ asio::awaitable<result<drivers::capabilities>> geocom_instrument::probe() {
   auto ps = present(co_await simple(aut_ps_enable_range_request(false), t));
   if (!ps) co_return ps.error();
   c.power_search = *ps;
+  auto lock =
+      present(co_await typed(aus_get_user_lock_state_request(), t, parse_aus_get_user_lock_state));
+  if (!lock) co_return lock.error();
+  c.lock = *lock;
+  lock_ = *lock;
   co_return c;
 }
 
@@ -285,8 +326,18 @@ asio::awaitable<result<void>> geocom_instrument::power_search(drivers::search_wi
 
 asio::awaitable<result<void>> geocom_instrument::lock_in() {
   const auto& t = client_.settings().timeout;
-  if (auto r = co_await simple(aus_set_user_lock_state_request(true), t.normal); !r) co_return r;
-  co_return co_await simple(aut_lock_in_request(), t.lock_in);
+  if (lock_) {
+    auto r = co_await simple(aus_set_user_lock_state_request(true), t.normal);
+    if (r) co_return co_await simple(aut_lock_in_request(), t.lock_in);
+    if (r.error() != drivers::instrument_condition::not_available) co_return r;
+    lock_ = false;  // no lock on this instrument: sight the prism instead, from now on
+  }
+  co_return co_await sight();
+}
+
+asio::awaitable<result<void>> geocom_instrument::sight() {
+  co_return co_await simple(aut_fine_adjust_request(2.0 * sight_half_width, 2.0 * sight_half_width),
+                            client_.settings().timeout.fine_adjust);
 }
 
 asio::awaitable<result<bool>> geocom_instrument::lock_status() {
@@ -298,6 +349,10 @@ asio::awaitable<result<bool>> geocom_instrument::lock_status() {
 
 asio::awaitable<result<drivers::measurement>> geocom_instrument::measure() {
   const auto& cfg = client_.settings();
+  if (sighting_) {
+    // Tracking without a lock: the ATR finds the prism again, near where it was, every time.
+    if (auto r = co_await sight(); !r) co_return r.error();
+  }
   if (!tracking_) {
     auto started = co_await simple(
         tmc_do_measure_request(measure_prg::def_dist, incline_prg::automatic), cfg.timeout.normal);
@@ -370,6 +425,21 @@ asio::awaitable<result<drivers::measurement>> geocom_instrument::measure_simple(
 }
 
 asio::awaitable<result<void>> geocom_instrument::start_tracking() {
+  if (!lock_) {
+    // No lock to follow the prism: a sight and a single distance per measurement (measure()), so
+    // the EDM's continuous mode, set for tracking, goes back to single distances.
+    if (edm_mode_ == drivers::edm_mode::tracking_continuous) {
+      if (auto r = co_await set_edm_mode(drivers::edm_mode::single_standard); !r) co_return r;
+    }
+    // The ATR mode on: the angles are measured to the prism's centre, where it is at the
+    // measurement, not where the telescope was left by the sight.
+    if (auto r = co_await simple(aus_set_user_atr_state_request(true),
+                                 client_.settings().timeout.normal);
+        !r)
+      co_return r;
+    sighting_ = true;
+    co_return result<void>{};
+  }
   // From the TPS1200 on there is no tracking program (2): continuous distances are the EDM's
   // continuous mode, started by the default-distance program. The older program only without it.
   const auto program = edm_mode_ == drivers::edm_mode::tracking_continuous ? measure_prg::def_dist
@@ -385,6 +455,8 @@ asio::awaitable<result<void>> geocom_instrument::stop_tracking() {
   // Whatever the answer, measurements from now on start their own distance (TMC_DoMeasure): after
   // a failed stop, or a reboot that ended tracking unseen, a stale flag would give angles only.
   tracking_ = false;
+  if (std::exchange(sighting_, false))  // nothing was started but the ATR mode
+    co_return co_await simple(aus_set_user_atr_state_request(false), t);
   auto stopped =
       co_await simple(tmc_do_measure_request(measure_prg::stop, incline_prg::automatic), t);
   if (!stopped) co_return stopped;

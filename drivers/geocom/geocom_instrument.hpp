@@ -77,6 +77,9 @@ class geocom_instrument final : public drivers::instrument {
   // A measurement by TMC_GetSimpleMea (and TMC_GetAngle1 for the tilt), for an instrument that
   // has no TMC_GetFullMeas.
   boost::asio::awaitable<drivers::result<drivers::measurement>> measure_simple();
+  // Without a lock: AUT_FineAdjust over a small window, which centres the telescope on the prism
+  // (the ATR's positioning) before a measurement.
+  boost::asio::awaitable<drivers::result<void>> sight();
 
   geocom_client client_;
   time_mapper times_;
@@ -89,6 +92,8 @@ class geocom_instrument final : public drivers::instrument {
   bool full_meas_ = true;  // false once the instrument answered TMC_GetFullMeas "not available"
   std::pair<double, double> incline_{0.0, 0.0};  // the last tilt read (cross, length), rad
   std::uint64_t simple_measurements_ = 0;        // TMC_GetSimpleMea measurements since the connect
+  bool lock_ = true;       // false once the instrument is found to have no ATR lock
+  bool sighting_ = false;  // tracking without a lock: a sight before every measurement
 };
 
 }  // namespace gyrorts::geocom

@@ -38,6 +38,8 @@ constexpr std::array table{
     rpc_info{csv_get_instrument_no, "CSV_GetInstrumentNo", "", "serial:l"},
     rpc_info{csv_get_instrument_name, "CSV_GetInstrumentName", "", "name:s"},
     rpc_info{csv_get_int_temp, "CSV_GetIntTemp", "", "celsius:d"},
+    rpc_info{csv_get_sw_version, "CSV_GetSWVersion", "", "release:l,version:l,subversion:l"},
+    rpc_info{csv_get_device_config, "CSV_GetDeviceConfig", "", "device_class:l,device_type:l"},
     rpc_info{csv_check_power, "CSV_CheckPower", "",
              "capacity_percent:l,active_source:l,suggested_source:l"},
     rpc_info{mot_start_controller, "MOT_StartController", "controller_mode:l", ""},

@@ -82,6 +82,36 @@ reply to_reply(const csv_get_int_temp_reply& value) {
   return make_reply(value.rc, value.celsius);
 }
 
+request csv_get_sw_version_request() {
+  return make_request(rpc::csv_get_sw_version);
+}
+
+result<csv_get_sw_version_reply> parse_csv_get_sw_version(const reply& message) {
+  auto v = read_params<std::int64_t, std::int64_t, std::int64_t>(message);
+  if (!v) return fail<csv_get_sw_version_reply>(v.error());
+  const auto& [release, version, subversion] = *v;
+  return csv_get_sw_version_reply{message.rc, release, version, subversion};
+}
+
+reply to_reply(const csv_get_sw_version_reply& value) {
+  return make_reply(value.rc, value.release, value.version, value.subversion);
+}
+
+request csv_get_device_config_request() {
+  return make_request(rpc::csv_get_device_config);
+}
+
+result<csv_get_device_config_reply> parse_csv_get_device_config(const reply& message) {
+  auto v = read_params<std::int64_t, std::int64_t>(message);
+  if (!v) return fail<csv_get_device_config_reply>(v.error());
+  const auto& [device_class, device_type] = *v;
+  return csv_get_device_config_reply{message.rc, device_class, device_type};
+}
+
+reply to_reply(const csv_get_device_config_reply& value) {
+  return make_reply(value.rc, value.device_class, value.device_type);
+}
+
 request csv_check_power_request() {
   return make_request(rpc::csv_check_power);
 }

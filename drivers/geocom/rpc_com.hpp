@@ -72,6 +72,33 @@ request csv_get_int_temp_request();
 result<csv_get_int_temp_reply> parse_csv_get_int_temp(const reply& message);
 reply to_reply(const csv_get_int_temp_reply& value);
 
+// CSV_GetSWVersion 5034: %R1Q,5034: -> rc, release, version, subversion of the instrument's
+// system software (its firmware; COM_GetSWVersion 110 is the GeoCOM interface's own release)
+struct csv_get_sw_version_reply {
+  int rc = 0;
+  std::int64_t release = 0;
+  std::int64_t version = 0;
+  std::int64_t subversion = 0;
+  friend bool operator==(const csv_get_sw_version_reply&,
+                         const csv_get_sw_version_reply&) = default;
+};
+request csv_get_sw_version_request();
+result<csv_get_sw_version_reply> parse_csv_get_sw_version(const reply& message);
+reply to_reply(const csv_get_sw_version_reply& value);
+
+// CSV_GetDeviceConfig 5035: %R1Q,5035: -> rc, accuracy class (TPS_DEVICE_CLASS), device type
+// (TPS_DEVICE_TYPE, a bit set of fitted options: drivers/geocom/device_config.hpp)
+struct csv_get_device_config_reply {
+  int rc = 0;
+  std::int64_t device_class = 0;
+  std::int64_t device_type = 0;
+  friend bool operator==(const csv_get_device_config_reply&,
+                         const csv_get_device_config_reply&) = default;
+};
+request csv_get_device_config_request();
+result<csv_get_device_config_reply> parse_csv_get_device_config(const reply& message);
+reply to_reply(const csv_get_device_config_reply& value);
+
 // CSV_CheckPower 5039: %R1Q,5039: -> rc, capacity (%), active source, suggested source
 // (sources: 0 internal battery, 1 external)
 struct csv_check_power_reply {

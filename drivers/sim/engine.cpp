@@ -42,7 +42,7 @@ instrument_engine::instrument_engine(const scene& s, std::uint64_t seed)
 }
 
 instrument_engine::handler instrument_engine::find_handler(std::uint32_t number) {
-  static const std::array<std::pair<std::uint32_t, handler>, 46> table = {{
+  static const std::array<std::pair<std::uint32_t, handler>, 48> table = {{
       {rpc::com_null_proc, &instrument_engine::on_null},
       {rpc::com_set_double_precision, &instrument_engine::on_set_double_precision},
       {rpc::com_get_double_precision, &instrument_engine::on_get_double_precision},
@@ -51,6 +51,8 @@ instrument_engine::handler instrument_engine::find_handler(std::uint32_t number)
       {rpc::csv_get_instrument_name, &instrument_engine::on_get_instrument_name},
       {rpc::csv_get_int_temp, &instrument_engine::on_get_int_temp},
       {rpc::csv_check_power, &instrument_engine::on_check_power},
+      {rpc::csv_get_sw_version, &instrument_engine::on_get_firmware},
+      {rpc::csv_get_device_config, &instrument_engine::on_get_device_config},
       {rpc::tmc_get_angle1, &instrument_engine::on_get_angle1},
       {rpc::tmc_get_angle5, &instrument_engine::on_get_angle5},
       {rpc::tmc_get_simple_mea, &instrument_engine::on_get_simple_mea},
@@ -101,7 +103,8 @@ engine_output instrument_engine::handle(const geocom::request& request, sim_time
   engine_output out;
   if (busy(now)) {
     out = reply_rc(rc_tmc_busy, now);
-  } else if (!profile_has(scene_.identity.profile, request.rpc)) {
+  } else if (!profile_has(scene_.identity.profile, request.rpc) ||
+             (!scene_.identity.lock && is_lock_rpc(request.rpc))) {
     out = reply_rc(rc_proc_unavail, now);
   } else if (const auto h = find_handler(request.rpc)) {
     out = (this->*h)(request, now);
@@ -255,6 +258,18 @@ engine_output instrument_engine::on_get_instrument_name(const geocom::request&, 
 
 engine_output instrument_engine::on_get_int_temp(const geocom::request&, sim_time now) {
   return reply_with(geocom::make_reply(rc_ok, scene_.identity.internal_temperature), now);
+}
+
+engine_output instrument_engine::on_get_firmware(const geocom::request&, sim_time now) {
+  const auto& id = scene_.identity;
+  return reply_with(
+      geocom::make_reply(rc_ok, id.firmware_release, id.firmware_version, id.firmware_subversion),
+      now);
+}
+
+engine_output instrument_engine::on_get_device_config(const geocom::request&, sim_time now) {
+  const auto& id = scene_.identity;
+  return reply_with(geocom::make_reply(rc_ok, id.device_class, id.device_options), now);
 }
 
 engine_output instrument_engine::on_check_power(const geocom::request&, sim_time now) {

@@ -182,6 +182,8 @@ class instrument_engine {
   engine_output on_get_instrument_name(const geocom::request&, sim_time);
   engine_output on_get_int_temp(const geocom::request&, sim_time);
   engine_output on_check_power(const geocom::request&, sim_time);
+  engine_output on_get_firmware(const geocom::request&, sim_time);
+  engine_output on_get_device_config(const geocom::request&, sim_time);
   engine_output on_get_angle1(const geocom::request&, sim_time);
   engine_output on_get_angle5(const geocom::request&, sim_time);
   engine_output on_get_simple_mea(const geocom::request&, sim_time);

@@ -52,6 +52,21 @@ bool profile_has(instrument_profile profile, std::uint32_t number) {
   return false;
 }
 
+bool is_lock_rpc(std::uint32_t number) {
+  return number == rpc::aus_set_user_lock_state || number == rpc::aus_get_user_lock_state ||
+         number == rpc::aut_lock_in;
+}
+
+std::int64_t profile_device_class(instrument_profile profile) {
+  return profile == instrument_profile::tps1200 ? 203 : 600;
+}
+
+std::int64_t profile_device_options(instrument_profile profile) {
+  constexpr std::int64_t motorised = 0x4, atr = 0x8, reflectorless = 0x400, power_search = 0x800;
+  const std::int64_t base = motorised | atr | reflectorless;
+  return profile == instrument_profile::tps1200 ? base : base | power_search;
+}
+
 bool profile_has_tracking_program(instrument_profile profile) {
   return profile == instrument_profile::gyro_rts;
 }

@@ -65,6 +65,12 @@ instrument_identity read_identity(const field_reader& r) {
   i.release = r.integer("release", i.release, 0, 65535);
   i.version = r.integer("version", i.version, 0, 65535);
   i.subversion = r.integer("subversion", i.subversion, 0, 65535);
+  i.firmware_release = r.integer("firmware_release", i.firmware_release, 0, 65535);
+  i.firmware_version = r.integer("firmware_version", i.firmware_version, 0, 65535);
+  i.firmware_subversion = r.integer("firmware_subversion", i.firmware_subversion, 0, 65535);
+  i.device_class = r.integer("device_class", profile_device_class(i.profile), 0, 65535);
+  i.device_options = r.integer("device_options", profile_device_options(i.profile), 0, 0xFFFFF);
+  i.lock = r.boolean("lock", i.lock);
   i.internal_temperature = r.number("internal_temperature_c", i.internal_temperature, -50, 100);
   i.battery_percent = r.integer("battery_percent", i.battery_percent, 0, 100);
   r.finish();

@@ -41,7 +41,13 @@ struct instrument_identity {
   instrument_profile profile = instrument_profile::gyro_rts;  // which RPCs it answers
   std::string name = "GYRORTS-SIM TS60G";
   std::int64_t serial = 1000001;
-  std::int64_t release = 1, version = 0, subversion = 0;
+  std::int64_t release = 1, version = 0, subversion = 0;  // COM_GetSWVersion: the GeoCOM release
+  // CSV_GetSWVersion: the firmware; CSV_GetDeviceConfig: accuracy class and fitted options (the
+  // defaults depend on the profile: drivers/sim/profile.hpp).
+  std::int64_t firmware_release = 1, firmware_version = 0, firmware_subversion = 0;
+  std::int64_t device_class = 0;
+  std::int64_t device_options = 0;
+  bool lock = true;                    // the ATR lock option; without it the lock RPCs answer 3081
   double internal_temperature = 24.5;  // deg C
   std::int64_t battery_percent = 87;
 };

@@ -25,7 +25,8 @@ std::string describe_capabilities(const station_config& station,
   std::string text =
       std::string("gyro: ") + (in_use.gyro ? "yes" : "none") + source(station.gyro) +
       ", levelling: " + (in_use.levelling_device ? "levelling device" : "compensator") +
-      source(station.levelling) + ", PowerSearch: " + (in_use.power_search ? "yes" : "no");
+      source(station.levelling) + ", PowerSearch: " + (in_use.power_search ? "yes" : "no") +
+      ", lock: " + (in_use.lock ? "yes" : "no (a sight before every measurement)");
   if (in_use.gyro && !probed.gyro)
     text += "; the gyro is configured but the instrument answers that it has none";
   if (in_use.levelling_device && !probed.levelling_device)

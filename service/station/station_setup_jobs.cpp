@@ -1,6 +1,7 @@
 // station_setup_jobs.cpp: the set-up stage's jobs: connect, level, orient, search and register.
 #include "service/station/station.hpp"
 
+#include "drivers/geocom/device_config.hpp"
 #include "geo/angles.hpp"
 #include "geo/orientation.hpp"
 #include "service/station/capabilities.hpp"
@@ -26,6 +27,22 @@ asio::awaitable<void> station::connect_job(std::uint64_t g) {
       instrument_restarts_ = instrument_->restarts();
       auto who = co_await instrument_->identify();
       if (!current(g)) co_return;
+      // An instrument that says it has no motors or no ATR cannot search or track: said, and
+      // asked again later (the instrument may be exchanged).
+      if (who && who->device_options) {
+        if (const auto missing = geocom::missing_for_tracking(*who->device_options);
+            !missing.empty()) {
+          if (!reported)
+            publish_fault("instrument " + who->name + " " + who->serial + " reports " + missing +
+                          " (CSV_GetDeviceConfig): gyrorts needs a motorised total station with "
+                          "ATR");
+          reported = true;
+          instrument_->close();
+          co_await wait_for(backoff);
+          backoff = std::min(backoff * 2, std::chrono::milliseconds(10000));
+          continue;
+        }
+      }
       // What it has decides how the station levels, orients and searches: without knowing, it
       // connects again.
       auto probed = co_await instrument_->probe();

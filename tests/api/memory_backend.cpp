@@ -152,7 +152,16 @@ result<station_view> memory_backend::station(std::string_view id) {
   for (const auto& f : database_) {
     if (f.station == v.id) v.last_fix = f;
   }
-  if (v.id == "s1") v.instrument = drivers::identity{"TS60-GYRO", "880123", "3.1.0"};
+  if (v.id == "s1") {
+    drivers::identity who;
+    who.name = "TS60-GYRO";
+    who.serial = "880123";
+    who.sw_version = "3.1.0";
+    who.firmware = "1.51.1";
+    who.device_class = 600;
+    who.device_options = 0x80C;
+    v.instrument = who;
+  }
   if (v.id == "s2") v.attention = "no target to search";
   return v;
 }

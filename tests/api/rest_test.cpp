@@ -55,6 +55,12 @@ TEST_F(rest, stations_and_one_station) {
   EXPECT_EQ(j["id"], "s1");
   EXPECT_EQ(j["state"], "idle");
   EXPECT_EQ(j["instrument"]["name"], "TS60-GYRO");
+  EXPECT_EQ(j["instrument"]["firmware"], "1.51.1");
+  // CSV_GetDeviceConfig's numbers in words: class 600 and 0x80C (motor, ATR, PowerSearch).
+  EXPECT_EQ(j["instrument"]["device_class"]["code"], 600);
+  EXPECT_EQ(j["instrument"]["device_class"]["name"], "Viva TS 1\"");
+  EXPECT_EQ(j["instrument"]["options"],
+            nlohmann::json::array({"motorised", "atr", "power_search"}));
   EXPECT_EQ(j["setup"]["id"], 7);
   EXPECT_DOUBLE_EQ(j["setup"]["sigma"]["northing"].get<double>(), std::sqrt(4e-6));
   EXPECT_DOUBLE_EQ(j["setup"]["sigma"]["omega_arcsec"].get<double>(),

@@ -42,6 +42,8 @@ void exercise_reply(const reply& r) {
   (void)parse_csv_get_int_temp(r);
   (void)parse_csv_check_power(r);
   (void)parse_com_get_sw_version(r);
+  (void)parse_csv_get_sw_version(r);
+  (void)parse_csv_get_device_config(r);
   (void)parse_com_get_double_precision(r);
   (void)parse_mot_read_lock_status(r);
   (void)parse_aus_get_user_lock_state(r);

@@ -24,6 +24,8 @@ struct fake_instrument {
   int level_polls = 0;
   int seek_polls = 0;
   int full_meas_rc = 0;
+  bool identity_rpcs = true;     // CSV_GetSWVersion and CSV_GetDeviceConfig answered, else 3081
+  bool lock = true;              // the lock RPCs answered, else 3081 (no lock option)
   std::int64_t dist_age_ms = 0;  // how old the distance is when TMC_GetFullMeas answers
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
 
@@ -43,6 +45,18 @@ struct fake_instrument {
         return {answer(q, 0, {"1234567"})};
       case rpc::com_get_sw_version:
         return {answer(q, 0, {"7", "2", "1"})};
+      case rpc::csv_get_sw_version:
+        if (!identity_rpcs) return {answer(q, 3081)};
+        return {answer(q, 0, {"1", "51", "1"})};
+      case rpc::csv_get_device_config:
+        if (!identity_rpcs) return {answer(q, 3081)};
+        return {answer(q, 0, {"203", "2060"})};
+      case rpc::aus_set_user_lock_state:
+      case rpc::aut_lock_in:
+        return {answer(q, lock ? 0 : 3081)};
+      case rpc::aus_get_user_lock_state:
+        if (!lock) return {answer(q, 3081)};
+        return {answer(q, 0, {"0"})};
       case rpc::lev_get_status: {
         const int state = level_polls++ < 2 ? 1 : 2;
         return {answer(q, 0, {std::to_string(state), "0.0001", "-0.00005", "0.0007"})};
@@ -116,6 +130,9 @@ TEST(GeocomInstrument, ConnectIdentifyLevelNorthSeek) {
       EXPECT_EQ(id->name, "TS60");
       EXPECT_EQ(id->serial, "1234567");
       EXPECT_EQ(id->sw_version, "7.2.1");
+      EXPECT_EQ(id->firmware, "1.51.1");
+      EXPECT_EQ(id->device_class, 203);
+      EXPECT_EQ(id->device_options, 2060u);
     }
     auto lev = co_await inst.level();
     EXPECT_TRUE(lev);
@@ -133,11 +150,87 @@ TEST(GeocomInstrument, ConnectIdentifyLevelNorthSeek) {
     }
   });
   const std::vector<std::string> expected{
-      "%R1Q,107,0:15", "%R1Q,5004,1:",  "%R1Q,5003,2:",   "%R1Q,110,3:",
-      "%R1Q,31004,4:", "%R1Q,31003,5:", "%R1Q,31003,6:",  "%R1Q,31003,7:",
-      "%R1Q,31001,8:", "%R1Q,31002,9:", "%R1Q,31002,10:", "%R1Q,31002,11:",
+      "%R1Q,107,0:15",  "%R1Q,5004,1:",   "%R1Q,5003,2:",   "%R1Q,110,3:",    "%R1Q,5034,4:",
+      "%R1Q,5035,5:",   "%R1Q,31004,6:",  "%R1Q,31003,7:",  "%R1Q,31003,8:",  "%R1Q,31003,9:",
+      "%R1Q,31001,10:", "%R1Q,31002,11:", "%R1Q,31002,12:", "%R1Q,31002,13:",
   };
   EXPECT_EQ(wires(peer), expected);
+}
+
+// An instrument that answers neither CSV_GetSWVersion nor CSV_GetDeviceConfig is identified all
+// the same, without them.
+TEST(GeocomInstrument, IdentifyWithoutFirmwareAndDeviceConfig) {
+  asio::io_context io;
+  fake_instrument fake;
+  fake.identity_rpcs = false;
+  scripted_peer peer(io, std::ref(fake));
+  geocom_instrument inst(io.get_executor(), fast_config(peer.port()));
+  run(io, inst, [&]() -> asio::awaitable<void> {
+    EXPECT_TRUE(co_await inst.connect());
+    auto id = co_await inst.identify();
+    EXPECT_TRUE(id);
+    if (id) {
+      EXPECT_EQ(id->name, "TS60");
+      EXPECT_EQ(id->sw_version, "7.2.1");
+      EXPECT_EQ(id->firmware, "");
+      EXPECT_FALSE(id->device_class);
+      EXPECT_FALSE(id->device_options);
+    }
+  });
+}
+
+// Without the lock option (its RPCs answer 3081): the probe says so, lock_in sights the prism
+// (AUT_FineAdjust), tracking turns the ATR mode on instead of starting continuous distances, and
+// every measurement sights the prism again and measures a single distance.
+TEST(GeocomInstrument, WithoutALockEveryMeasurementSightsThePrism) {
+  asio::io_context io;
+  fake_instrument fake;
+  fake.lock = false;
+  scripted_peer peer(io, std::ref(fake));
+  config c = fast_config(peer.port());
+  c.double_precision = -1;  // not sent
+  geocom_instrument inst(io.get_executor(), c);
+  std::size_t probe_requests = 0;
+  run(io, inst, [&]() -> asio::awaitable<void> {
+    EXPECT_TRUE(co_await inst.connect());
+    auto caps = co_await inst.probe();
+    EXPECT_TRUE(caps);
+    if (caps) {
+      EXPECT_FALSE(caps->lock);
+      EXPECT_TRUE(caps->gyro);
+    }
+    probe_requests = peer.requests().size();
+    EXPECT_TRUE(co_await inst.set_edm_mode(drivers::edm_mode::tracking_continuous));
+    EXPECT_TRUE(co_await inst.lock_in());
+    EXPECT_TRUE(co_await inst.start_tracking());
+    for (int i = 0; i < 2; ++i) {
+      auto m = co_await inst.measure();
+      EXPECT_TRUE(m);
+      if (m) EXPECT_EQ(m->slope, 76.588);
+    }
+    EXPECT_TRUE(co_await inst.stop_tracking());
+  });
+  auto all = wires(peer);
+  ASSERT_GE(all.size(), probe_requests);
+  const std::vector<std::string> after_probe(all.begin() + static_cast<long>(probe_requests),
+                                             all.end());
+  const auto n = probe_requests;
+  auto q = [n](int rpc, std::size_t i, const std::string& params) {
+    return "%R1Q," + std::to_string(rpc) + "," + std::to_string(n + i) + ":" + params;
+  };
+  const std::vector<std::string> expected{
+      q(2020, 0, "7"),            // continuous distances, as set for tracking
+      q(9037, 1, "0.02,0.02,0"),  // lock_in: a sight, no AUS_SetUserLockState
+      q(2020, 2, "2"),            // start_tracking: single distances again
+      q(18005, 3, "1"),           // and the ATR mode on
+      q(9037, 4, "0.02,0.02,0"),  // measurement 1: a sight,
+      q(2008, 5, "1,1"),          // a distance,
+      q(2167, 6, "1000,1"),       // and the angles with it
+      q(9037, 7, "0.02,0.02,0"),  // measurement 2
+      q(2008, 8, "1,1"),         q(2167, 9, "1000,1"),
+      q(18005, 10, "0"),  // stop_tracking: the ATR mode off, nothing else to stop
+  };
+  EXPECT_EQ(after_probe, expected);
 }
 
 TEST(GeocomInstrument, PointingSearchesAndLock) {

@@ -33,6 +33,8 @@ TEST(RpcRequests, ByteExactForEveryRpc) {
       {"CSV_GetInstrumentNo", csv_get_instrument_no_request(), "%R1Q,5003:\r\n"},
       {"CSV_GetInstrumentName", csv_get_instrument_name_request(), "%R1Q,5004:\r\n"},
       {"CSV_GetIntTemp", csv_get_int_temp_request(), "%R1Q,5011:\r\n"},
+      {"CSV_GetSWVersion", csv_get_sw_version_request(), "%R1Q,5034:\r\n"},
+      {"CSV_GetDeviceConfig", csv_get_device_config_request(), "%R1Q,5035:\r\n"},
       {"CSV_CheckPower", csv_check_power_request(), "%R1Q,5039:\r\n"},
       {"TMC_GetAngle1", tmc_get_angle1_request(incline_prg::automatic), "%R1Q,2003:1\r\n"},
       {"TMC_GetAngle5", tmc_get_angle5_request(incline_prg::measure), "%R1Q,2107:0\r\n"},
@@ -115,6 +117,18 @@ TEST(RpcReplies, ByteExactParseAndEncode) {
     EXPECT_EQ(*parse_com_get_sw_version(*parse_reply(wire)),
               (com_get_sw_version_reply{0, 1, 9, 7}));
     EXPECT_EQ(encode_reply(to_reply(com_get_sw_version_reply{0, 1, 9, 7})), wire);
+  }
+  {
+    // A TS16's firmware 1.51 build 1 (its GeoCOM release is another number), and a TPS1200 of
+    // class 1201 (1") with motor, ATR and PowerSearch: 0x4 | 0x8 | 0x800 = 2060.
+    const char* wire = "%R1P,0,0:0,1,51,1\r\n";
+    EXPECT_EQ(*parse_csv_get_sw_version(*parse_reply(wire)),
+              (csv_get_sw_version_reply{0, 1, 51, 1}));
+    EXPECT_EQ(encode_reply(to_reply(csv_get_sw_version_reply{0, 1, 51, 1})), wire);
+    const char* config = "%R1P,0,0:0,203,2060\r\n";
+    EXPECT_EQ(*parse_csv_get_device_config(*parse_reply(config)),
+              (csv_get_device_config_reply{0, 203, 2060}));
+    EXPECT_EQ(encode_reply(to_reply(csv_get_device_config_reply{0, 203, 2060})), config);
   }
   {
     const char* wire = "%R1P,0,0:0,1234567\r\n";
@@ -289,6 +303,8 @@ TEST(RpcReplies, RcZeroWithMissingParamsIsAnErrorForEveryRpc) {
       {rpc::csv_get_instrument_no, wrap(parse_csv_get_instrument_no)},
       {rpc::csv_get_instrument_name, wrap(parse_csv_get_instrument_name)},
       {rpc::csv_get_int_temp, wrap(parse_csv_get_int_temp)},
+      {rpc::csv_get_sw_version, wrap(parse_csv_get_sw_version)},
+      {rpc::csv_get_device_config, wrap(parse_csv_get_device_config)},
       {rpc::csv_check_power, wrap(parse_csv_check_power)},
       {rpc::tmc_get_angle1, wrap(parse_tmc_get_angle1)},
       {rpc::tmc_get_angle5, wrap(parse_tmc_get_angle5)},

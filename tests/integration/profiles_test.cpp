@@ -21,9 +21,10 @@ const nlohmann::json second_control_point = {
 
 // The demo scene played by `profile`, with the second control point. Without a levelling device
 // the instrument stands as it was levelled by hand on its bracket: within the compensator's range.
-nlohmann::json scene_for(const std::string& profile) {
+nlohmann::json scene_for(const std::string& profile, bool lock = true) {
   auto scene = read_json(std::string(GYRORTS_SOURCE_DIR) + "/config/scenes/demo-face.json");
   scene["instrument"]["profile"] = profile;
+  scene["instrument"]["lock"] = lock;
   auto cp = second_control_point;
   cp["prism_constant"] = 0.0;
   cp["reflector_height"] = 0.0;
@@ -108,22 +109,27 @@ struct profile_case {
   bool levelling_device;
   bool power_search;
   int measuring_rpc;  // TMC_GetFullMeas 2167, or TMC_GetSimpleMea 2108 without it
+  bool lock = true;   // the ATR lock option
+  std::string name() const { return profile + (lock ? "" : "-without-lock"); }
 };
 
 class InstrumentProfile : public ::testing::TestWithParam<profile_case> {};
 
 TEST_P(InstrumentProfile, TheDemoFaceTracksWithinACentimetre) {
   const auto& c = GetParam();
-  const auto dir = temp_dir("profile-" + c.profile);
+  const auto dir = temp_dir("profile-" + c.name());
   const auto scene_path = dir / "scene.json";
-  write_json(scene_path, scene_for(c.profile));
+  write_json(scene_path, scene_for(c.profile, c.lock));
   const auto truth_log = dir / "truth.jsonl";
   sim_process sim(scene_path, truth_log);
   std::vector<service::fix> fixes;
   {
     service_harness h(config_for(sim.geocom_port));
-    const bool tracked = h.wait_for([](const auto& f, const auto&) { return f.size() >= 200; },
-                                    std::chrono::seconds(240));
+    // Without a lock a sight comes before every measurement, about 1 Hz here: fewer fixes.
+    const std::size_t wanted = c.lock ? 200 : 100;
+    const bool tracked =
+        h.wait_for([wanted](const auto& f, const auto&) { return f.size() >= wanted; },
+                   std::chrono::seconds(240));
     const auto events = h.events();
     // The station's story on failure, or when asked (GYRORTS_TEST_EVENTS=1), with the seconds
     // from the first event.
@@ -137,13 +143,21 @@ TEST_P(InstrumentProfile, TheDemoFaceTracksWithinACentimetre) {
     const std::string found =
         std::string("gyro: ") + (c.gyro ? "yes" : "none") +
         " (found), levelling: " + (c.levelling_device ? "levelling device" : "compensator") +
-        " (found), PowerSearch: " + (c.power_search ? "yes" : "no");
+        " (found), PowerSearch: " + (c.power_search ? "yes" : "no") +
+        ", lock: " + (c.lock ? "yes" : "no");
     EXPECT_TRUE(has_event(events, found)) << found;
     const auto view = h.nodes().find("face-1")->view();
     ASSERT_TRUE(view.capabilities.has_value());
     EXPECT_EQ(view.capabilities->gyro, c.gyro);
     EXPECT_EQ(view.capabilities->levelling_device, c.levelling_device);
     EXPECT_EQ(view.capabilities->power_search, c.power_search);
+    EXPECT_EQ(view.capabilities->lock, c.lock);
+    // The identity read at connect: the simulator's firmware and its device configuration.
+    ASSERT_TRUE(view.instrument.has_value());
+    EXPECT_EQ(view.instrument->firmware, "1.0.0");
+    EXPECT_EQ(view.instrument->device_class, c.profile == "tps1200" ? 203 : 600);
+    ASSERT_TRUE(view.instrument->device_options.has_value());
+    EXPECT_EQ((*view.instrument->device_options & 0x800u) != 0, c.power_search);
     EXPECT_EQ(has_event(events, "no gyro: the orientation comes from the control points"), !c.gyro);
     EXPECT_EQ(has_event(events, "(compensator)"), !c.levelling_device);
     // The support does not move in this scene: turning the telescope is no tilt jump.
@@ -162,9 +176,16 @@ TEST_P(InstrumentProfile, TheDemoFaceTracksWithinACentimetre) {
   EXPECT_EQ(sim.stop(), 0);
   const auto a = check_against_truth(fixes, truth_log);
   ASSERT_GT(a.errors.size(), fixes.size() / 2);
-  std::printf("%s: %zu fixes, 3D error median %.1f mm, 95%% %.1f mm, max %.1f mm\n",
-              c.profile.c_str(), a.errors.size(), quantile(a.errors, 0.5) * 1000.0,
-              quantile(a.errors, 0.95) * 1000.0, a.errors.back() * 1000.0);
+  const double span =
+      fixes.size() < 2
+          ? 0.0
+          : std::chrono::duration<double>(fixes.back().measured_at - fixes.front().measured_at)
+                .count();
+  std::printf("%s: %zu fixes (%.1f Hz), 3D error median %.1f mm, 95%% %.1f mm, max %.1f mm\n",
+              c.name().c_str(), a.errors.size(),
+              span > 0 ? static_cast<double>(fixes.size() - 1) / span : 0.0,
+              quantile(a.errors, 0.5) * 1000.0, quantile(a.errors, 0.95) * 1000.0,
+              a.errors.back() * 1000.0);
   EXPECT_LT(quantile(a.errors, 0.95), 0.01);
   // Every observation of the shearer came from the RPC the family has.
   ASSERT_FALSE(a.rpcs.empty());
@@ -175,9 +196,10 @@ TEST_P(InstrumentProfile, TheDemoFaceTracksWithinACentimetre) {
 INSTANTIATE_TEST_SUITE_P(Families, InstrumentProfile,
                          ::testing::Values(profile_case{"gyro-rts", true, true, true, 2167},
                                            profile_case{"ts", false, false, true, 2167},
-                                           profile_case{"tps1200", false, false, false, 2108}),
+                                           profile_case{"tps1200", false, false, false, 2108},
+                                           profile_case{"ts", false, false, true, 2167, false}),
                          [](const auto& info) {
-                           std::string name = info.param.profile;
+                           std::string name = info.param.name();
                            std::replace(name.begin(), name.end(), '-', '_');
                            return name;
                          });

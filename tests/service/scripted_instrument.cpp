@@ -132,7 +132,12 @@ bool scripted_instrument::is_connected() const {
 
 boost::asio::awaitable<drivers::result<drivers::identity>> scripted_instrument::identify() {
   if (auto ec = begin("identify")) co_return ec;
-  co_return drivers::identity{"Scripted RTS", "1", "1.0.0"};
+  drivers::identity who;
+  who.name = "Scripted RTS";
+  who.serial = "1";
+  who.sw_version = "1.0.0";
+  who.device_options = script_->device_options;
+  co_return who;
 }
 
 boost::asio::awaitable<drivers::result<drivers::capabilities>> scripted_instrument::probe() {

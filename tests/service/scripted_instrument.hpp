@@ -12,6 +12,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,7 +52,9 @@ struct instrument_script {
   std::vector<fake_prism> prisms;
   std::uint64_t restarts = 0;  // raise it to simulate a reboot (the clock went back)
   // What it has (probe); level and north_seek of an absent function fail as "not available".
-  drivers::capabilities has{true, true, true};
+  drivers::capabilities has{true, true, true, true};
+  // CSV_GetDeviceConfig's option bits the instrument reports (motorised 0x4, ATR 0x8), if any.
+  std::optional<std::uint32_t> device_options;
   double compensator_range = 240.0 * 3.14159265358979323846 / 648000.0;  // rad
 
   // The state of the instrument.

@@ -281,6 +281,23 @@ TEST(Station, AnInstrumentThatCannotBeReachedStaysDisconnectedAndSaysSo) {
   EXPECT_TRUE(r.reach(st::idle));
 }
 
+// An instrument that reports no ATR in its device configuration cannot search or track: the
+// station says so once and stays disconnected; the same instrument with an ATR connects.
+TEST(Station, AnInstrumentWithoutATRIsRefusedAtConnect) {
+  station_rig r;
+  r.script->device_options = 0x4;  // motorised, no ATR
+  r.start();
+  ASSERT_TRUE(r.run_until([&] {
+    return std::any_of(r.events.begin(), r.events.end(), [](const service::station_event& e) {
+      return e.type == service::station_event::kind::fault &&
+             e.reason.find("reports no ATR (CSV_GetDeviceConfig)") != std::string::npos;
+    });
+  }));
+  EXPECT_EQ(r.state(), st::disconnected);
+  r.script->device_options = 0x80C;
+  EXPECT_TRUE(r.reach(st::idle, std::chrono::milliseconds(15000))) << joined(r.transitions());
+}
+
 TEST(Station, TheAutomaticModeSetsUpAndTracksWithoutAnOperator) {
   station_rig r;
   r.config.automatic = true;

@@ -36,6 +36,36 @@ TEST(Engine, ProtocolAnswers) {
   EXPECT_EQ(e.handle(req(rpc::com_null_proc), at(1)).send_at, at(1.02));
 }
 
+// The firmware and device configuration of each family (CSV_GetSWVersion, CSV_GetDeviceConfig),
+// and the lock RPCs answering 3081 on an instrument without the lock option.
+TEST(Engine, IdentityPerProfileAndTheLockOption) {
+  auto s = test::base();
+  s.identity.firmware_release = 2;
+  s.identity.firmware_version = 11;
+  s.identity.firmware_subversion = 4;
+  instrument_engine e(s, 1);
+  auto fw = e.handle(req(rpc::csv_get_sw_version), at(1)).reply;
+  ASSERT_EQ(fw.rc, 0);
+  EXPECT_EQ(test::integer(fw, 0), 2);
+  EXPECT_EQ(test::integer(fw, 1), 11);
+  EXPECT_EQ(test::integer(fw, 2), 4);
+  auto device = e.handle(req(rpc::csv_get_device_config), at(1)).reply;
+  ASSERT_EQ(device.rc, 0);
+  EXPECT_EQ(test::integer(device, 0), s.identity.device_class);
+  EXPECT_EQ(test::integer(device, 1), s.identity.device_options);
+  // The defaults: a TPS1200 1" (class 203) has no PowerSearch bit (0x800); a TS has it.
+  EXPECT_EQ(profile_device_class(instrument_profile::tps1200), 203);
+  EXPECT_EQ(profile_device_options(instrument_profile::tps1200) & 0x800, 0);
+  EXPECT_EQ(profile_device_options(instrument_profile::ts) & 0xC0C, 0xC0C);
+  EXPECT_EQ(e.handle(req(rpc::aus_get_user_lock_state), at(1)).reply.rc, 0);
+  s.identity.lock = false;
+  instrument_engine no_lock(s, 1);
+  for (auto number : {rpc::aus_set_user_lock_state, rpc::aus_get_user_lock_state, rpc::aut_lock_in})
+    EXPECT_EQ(no_lock.handle(req(number), at(1)).reply.rc, 3081) << number;
+  // The ATR itself is still there.
+  EXPECT_EQ(no_lock.handle(req(rpc::aus_set_user_atr_state, std::int64_t{1}), at(1)).reply.rc, 0);
+}
+
 TEST(Engine, DoublePrecisionRoundsDoubles) {
   instrument_engine e(test::base(), 1);
   ASSERT_EQ(e.handle(req(rpc::com_set_double_precision, std::int64_t{4}), at(1)).reply.rc, 0);
