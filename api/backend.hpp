@@ -5,6 +5,7 @@
 #include "geo/types.hpp"
 #include "service/errors.hpp"
 #include "service/fix.hpp"
+#include "service/mqtt/mqtt_stats.hpp"
 #include "service/setup_record.hpp"
 #include "service/station_event.hpp"
 
@@ -131,6 +132,9 @@ class backend {
 
   // Extra Prometheus text appended to /metrics (the api writes its own, the hub's and health's).
   virtual std::string extra_metrics() { return {}; }
+
+  // The MQTT output's figures for /metrics; nothing when the service has no MQTT output.
+  virtual std::optional<service::mqtt::mqtt_stats> mqtt_stats() { return std::nullopt; }
 };
 
 }  // namespace gyrorts::api

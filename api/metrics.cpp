@@ -37,7 +37,8 @@ std::string escape_label(std::string_view value) {
 }
 
 std::string render_metrics(const service::hub_stats& hub, const health_view& health,
-                           const api_counters& counters, const std::string& extra) {
+                           const api_counters& counters, const std::string& extra,
+                           const std::optional<service::mqtt::mqtt_stats>& mqtt) {
   std::ostringstream out;
   header(out, "gyrorts_fixes_total", "counter", "Fixes published, per station.");
   for (const auto& s : hub.stations)
@@ -112,6 +113,25 @@ std::string render_metrics(const service::hub_stats& hub, const health_view& hea
   for (unsigned cls = 1; cls <= 5; ++cls)
     out << "gyrorts_http_responses_total{code=\"" << cls << "xx\"} "
         << counters.responses[cls].load() << '\n';
+
+  if (mqtt) {
+    header(out, "gyrorts_mqtt_connected", "gauge", "1 while the MQTT broker connection is up.");
+    out << "gyrorts_mqtt_connected " << (mqtt->connected ? 1 : 0) << '\n';
+    header(out, "gyrorts_mqtt_published_total", "counter",
+           "MQTT messages delivered: acknowledged by the broker (QoS 1) or written (QoS 0).");
+    out << "gyrorts_mqtt_published_total " << mqtt->published << '\n';
+    header(out, "gyrorts_mqtt_dropped_total", "counter",
+           "MQTT messages dropped: the oldest of a full outbox, or QoS 0 lost with a connection.");
+    out << "gyrorts_mqtt_dropped_total " << mqtt->dropped << '\n';
+    header(out, "gyrorts_mqtt_outbox_depth", "gauge", "MQTT messages waiting in the outbox.");
+    out << "gyrorts_mqtt_outbox_depth " << mqtt->queued << '\n';
+    header(out, "gyrorts_mqtt_in_flight", "gauge",
+           "MQTT messages handed to the client and not yet delivered.");
+    out << "gyrorts_mqtt_in_flight " << mqtt->in_flight << '\n';
+    header(out, "gyrorts_mqtt_connections_total", "counter",
+           "Connections the MQTT broker accepted, the first included.");
+    out << "gyrorts_mqtt_connections_total " << mqtt->connections << '\n';
+  }
 
   out << extra;
   if (!extra.empty() && extra.back() != '\n') out << '\n';

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace gyrorts::api {
@@ -48,9 +49,11 @@ struct api_counters {
 };
 
 // Prometheus text exposition (version 0.0.4): fixes per station, fix rate, latency histogram,
-// state per station, database up and queue depth, WebSocket clients and drops, HTTP responses.
+// state per station, database up and queue depth, WebSocket clients and drops, HTTP responses,
+// and the MQTT output's figures when it has one.
 std::string render_metrics(const service::hub_stats& hub, const health_view& health,
-                           const api_counters& counters, const std::string& extra);
+                           const api_counters& counters, const std::string& extra,
+                           const std::optional<service::mqtt::mqtt_stats>& mqtt = std::nullopt);
 
 // A Prometheus label value with backslash, double quote and newline escaped.
 std::string escape_label(std::string_view value);

@@ -219,4 +219,9 @@ std::string service_backend::extra_metrics() {
   return store_.metrics ? store_.metrics() : "";
 }
 
+std::optional<service::mqtt::mqtt_stats> service_backend::mqtt_stats() {
+  if (!store_.mqtt) return std::nullopt;
+  return store_.mqtt();
+}
+
 }  // namespace gyrorts::app

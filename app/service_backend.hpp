@@ -3,6 +3,7 @@
 
 #include "api/backend.hpp"
 #include "service/hub/fix_hub.hpp"
+#include "service/mqtt/mqtt_stats.hpp"
 #include "service/station/node_manager.hpp"
 
 #include <functional>
@@ -23,6 +24,8 @@ struct store_queries {
   std::function<std::vector<service::setup_record>(const std::optional<std::string>& station)>
       setups;
   std::function<std::string()> metrics;
+  // Not the store's, but asked for beside it: the MQTT output's figures; empty: no MQTT.
+  std::function<service::mqtt::mqtt_stats()> mqtt;
 };
 
 class service_backend final : public api::backend {
@@ -54,6 +57,7 @@ class service_backend final : public api::backend {
   service::fix_hub& hub() override { return hub_; }
   std::string crs() override;
   std::string extra_metrics() override;
+  std::optional<service::mqtt::mqtt_stats> mqtt_stats() override;
 
  private:
   api::station_view view_of(const service::station& s) const;

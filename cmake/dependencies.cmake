@@ -13,6 +13,8 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PROJ REQUIRED IMPORTED_TARGET proj>=9.1)
 pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx>=6.4)
+# The MQTT client (docs/mqtt.md says why libmosquitto): Debian libmosquitto-dev.
+pkg_check_modules(libmosquitto REQUIRED IMPORTED_TARGET libmosquitto>=2.0)
 if(GYRORTS_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

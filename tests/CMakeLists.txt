@@ -27,7 +27,7 @@ function(gyrorts_add_test name)
 endfunction()
 
 # One folder per area; each owns its CMakeLists.txt.
-foreach(sub support repo geo drivers sim service store api integration e2e badinput analysis browser container cli)
+foreach(sub support repo geo drivers sim service store api integration e2e mqtt badinput analysis browser container cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

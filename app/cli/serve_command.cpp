@@ -7,6 +7,7 @@
 #include "geo/crs.hpp"
 #include "service/config/config.hpp"
 #include "service/hub/fix_hub.hpp"
+#include "service/mqtt/publisher.hpp"
 #include "service/station/instrument_factory.hpp"
 #include "service/station/node_manager.hpp"
 #include "service/store/fix_writer.hpp"
@@ -173,6 +174,12 @@ nlohmann::json link_of(const std::string& value) {
 
 void apply_overrides(service::service_config& c, const serve_options& o) {
   if (o.listen) c.api.listen = *o.listen;
+  if (c.mqtt) {
+    if (const char* env = std::getenv("GYRORTS_MQTT_USERNAME"); env && *env) c.mqtt->username = env;
+    if (const char* env = std::getenv("GYRORTS_MQTT_PASSWORD"); env && *env) c.mqtt->password = env;
+    if (!c.mqtt->password.empty() && c.mqtt->username.empty())
+      throw service::config_error("/mqtt/password", "needs a username");
+  }
   if (const char* env = std::getenv("GYRORTS_DB_URL"); env && *env) c.database.url = env;
   if (o.db) c.database.url = *o.db;
   if (o.journal) {
@@ -226,6 +233,26 @@ api::server_config server_config_of(const service::service_config& c,
     s.dashboard_dir = GYRORTS_DEFAULT_DASHBOARD_DIR;
   }
   return s;
+}
+
+// The MQTT publisher's options from the configuration (docs/mqtt.md).
+service::mqtt::publisher_options mqtt_options_of(const service::service_config& c) {
+  const auto& m = *c.mqtt;
+  service::mqtt::publisher_options o;
+  o.connection.broker = m.broker;
+  o.connection.ca_file = m.ca_file;
+  o.connection.client_id = m.client_id;
+  o.connection.username = m.username;
+  o.connection.password = m.password;
+  o.connection.keepalive_s = m.keepalive_s;
+  o.connection.clean_session = false;
+  o.topic_prefix = m.topic_prefix;
+  o.site = c.site.id;
+  o.qos = m.qos;
+  o.outbox_capacity = m.outbox_size;
+  for (const auto& s : c.stations) o.stations.push_back(s.id);
+  o.log = [](const std::string& line) { std::clog << "gyrorts " << line << std::endl; };
+  return o;
 }
 
 }  // namespace
@@ -305,13 +332,24 @@ int serve_command(std::span<char* const> args) {
   auto station_work = asio::make_work_guard(station_io);
   asio::thread_pool blocking(2);
 
+  // The MQTT output gets the hub's frames (the stream's JSON text, made once) on the api's context:
+  // the stations only append to its outbox.
+  std::unique_ptr<service::mqtt::publisher> mqtt;
+  if (config.mqtt) {
+    mqtt = std::make_unique<service::mqtt::publisher>(io.get_executor(), mqtt_options_of(config));
+    std::clog << "gyrorts serve: MQTT to " << config.mqtt->url << ", topics "
+              << mqtt->topics().site_filter() << std::endl;
+  }
+
   service::result_sinks sinks;
   sinks.on_fix = [&](const service::fix& f) {
-    hub.publish(f);
+    const auto frame = hub.publish(f);
+    if (mqtt) mqtt->publish_fix(frame);
     writer.submit(f);
   };
   sinks.on_event = [&](const service::station_event& e) {
-    hub.publish(e);
+    const auto frame = hub.publish(e);
+    if (mqtt) mqtt->publish_event(e, frame);
     writer.submit(e);
     // One log line per state change and fault: what an operator reads when something is wrong.
     if (e.type != service::station_event::kind::command)
@@ -362,6 +400,11 @@ int serve_command(std::span<char* const> args) {
       return queries->setups(station);
     };
   }
+  if (mqtt) {
+    sq.mqtt = [&] {
+      return mqtt->stats();
+    };
+  }
   app::service_backend backend(blocking.get_executor(), nodes, hub, sq);
   api::server server(io, server_config_of(config, listen), backend);
   try {
@@ -371,6 +414,7 @@ int serve_command(std::span<char* const> args) {
               << "\n";
     return 1;
   }
+  if (mqtt) mqtt->start();
   nodes.start();
   std::cout << "gyrorts serve: listening on http://" << server.local_endpoint() << " with "
             << config.stations.size() << " station(s)" << std::endl;
@@ -384,6 +428,7 @@ int serve_command(std::span<char* const> args) {
         [&]() -> asio::awaitable<void> {
           co_await server.shutdown();
           co_await nodes.shutdown();
+          if (mqtt) co_await mqtt->shutdown(std::chrono::seconds(3));
           hub.close();
           station_work.reset();
           station_io.stop();

@@ -7,6 +7,7 @@ namespace gyrorts::drivers {
 
 site_config read_site(const field_reader& r) {
   site_config site;
+  site.id = r.string("id", site.id);
   site.crs = r.string("crs", "");
   site.lat_deg = r.required_number("lat", -90.0, 90.0);
   site.lon_deg = r.required_number("lon", -180.0, 180.0);

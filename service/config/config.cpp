@@ -2,6 +2,7 @@
 #include "service/config/config.hpp"
 
 #include "drivers/json/field_reader.hpp"
+#include "service/mqtt/topics.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -237,6 +238,36 @@ api_config parse_api(const field_reader& r) {
   return a;
 }
 
+mqtt_config parse_mqtt(const field_reader& r, const site_config& site) {
+  mqtt_config m;
+  m.url = r.required_string("url");
+  try {
+    m.broker = drivers::mqtt::parse_broker_url(m.url);
+  } catch (const std::invalid_argument& e) {
+    throw config_error(r.key_of("url"), e.what());
+  }
+  m.ca_file = r.string("ca_file", "");
+  if (!m.ca_file.empty() && !m.broker.tls)
+    throw config_error(r.key_of("ca_file"), "is for mqtts:// only (the url is mqtt://)");
+  m.client_id = r.string("client_id", "gyrorts-" + site.id);
+  if (m.client_id.empty() || m.client_id.size() > 65535)
+    throw config_error(r.key_of("client_id"), "must be 1..65535 bytes");
+  m.username = r.string("username", "");
+  m.password = r.string("password", "");
+  if (!m.password.empty() && m.username.empty())
+    throw config_error(r.key_of("password"), "needs a username");
+  m.topic_prefix = r.string("topic_prefix", m.topic_prefix);
+  if (const auto p = mqtt::topic_prefix_problem(m.topic_prefix); !p.empty())
+    throw config_error(r.key_of("topic_prefix"), p);
+  m.qos = static_cast<int>(r.integer("qos", m.qos, 0, 1));
+  // libmosquitto takes 5 s or more; the MQTT field holds 65535 s at most.
+  m.keepalive_s = static_cast<int>(r.integer("keepalive_s", m.keepalive_s, 5, 65535));
+  m.outbox_size = static_cast<std::size_t>(
+      r.integer("outbox_size", static_cast<long long>(m.outbox_size), 16, 10'000'000));
+  r.finish();
+  return m;
+}
+
 template <class T, class Parse>
 std::vector<T> parse_list(const nlohmann::json& list, const std::string& key, Parse parse) {
   if (!list.is_array()) throw config_error(key, "must be an array");
@@ -278,8 +309,11 @@ service_config parse_config(const nlohmann::json& document) {
   const field_reader root(document, "");
   service_config c;
   c.site = drivers::read_site(root.object("site"));
+  if (const auto p = mqtt::topic_level_problem(c.site.id); !p.empty())
+    throw config_error("/site/id", p);
   c.database = parse_database(root.object("database"));
   c.api = parse_api(root.object("api"));
+  if (root.has("mqtt")) c.mqtt = parse_mqtt(root.object("mqtt"), c.site);
   c.control_points = parse_control_points(root.array("control_points"), "/control_points");
   c.targets = parse_targets(root.array("targets"), "/targets");
   c.stations = parse_list<station_config>(root.array("stations"), "/stations", parse_station);
@@ -295,6 +329,13 @@ service_config parse_config(const nlohmann::json& document) {
       if (!c.find_target(s.targets[j]))
         throw config_error(key + "/targets/" + std::to_string(j),
                            "unknown target \"" + s.targets[j] + "\"");
+    if (c.mqtt) {
+      if (const auto p = mqtt::topic_level_problem(s.id); !p.empty())
+        throw config_error(key + "/id", p + ": with /mqtt the id names the station's topics");
+      if (s.id == mqtt::service_level)
+        throw config_error(key + "/id",
+                           "\"service\" is the level of the service's own MQTT status topic");
+    }
     for (std::size_t j = 0; j < i && !s.instrument.trace.empty(); ++j)
       if (c.stations[j].instrument.trace == s.instrument.trace)
         throw config_error(key + "/instrument/trace",
@@ -337,6 +378,7 @@ void resolve_paths(service_config& config, const std::filesystem::path& folder) 
   resolve(config.database.journal_dir);
   resolve(config.api.dashboard_dir);
   for (auto& station : config.stations) resolve(station.instrument.trace);
+  if (config.mqtt) resolve(config.mqtt->ca_file);
 }
 
 nlohmann::json to_json(const control_point_config& cp) {

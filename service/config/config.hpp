@@ -3,6 +3,7 @@
 
 #include "drivers/json/field_error.hpp"
 #include "drivers/json/site.hpp"
+#include "drivers/mqtt/broker_url.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -163,10 +164,25 @@ struct api_config {
   std::size_t max_event_limit = 10000;
 };
 
+// The MQTT output (docs/mqtt.md); no `mqtt` block: none.
+struct mqtt_config {
+  std::string url;  // mqtt://HOST:PORT or mqtts://HOST:PORT
+  drivers::mqtt::broker_url broker;
+  std::string ca_file;    // mqtts only; empty: the system's CA certificates
+  std::string client_id;  // fixed (the session persists); default gyrorts-{site.id}
+  std::string username;   // also $GYRORTS_MQTT_USERNAME, which wins
+  std::string password;   // also $GYRORTS_MQTT_PASSWORD, which wins
+  std::string topic_prefix = "gyrorts";
+  int qos = 1;  // 0 or 1
+  int keepalive_s = 30;
+  std::size_t outbox_size = 10000;  // messages waiting for the broker; then the oldest goes
+};
+
 struct service_config {
   site_config site;
   database_config database;
   api_config api;
+  std::optional<mqtt_config> mqtt;
   std::vector<control_point_config> control_points;
   std::vector<target_config> targets;
   std::vector<station_config> stations;

@@ -59,7 +59,7 @@ subscription::offer_result subscription::offer(const shared_frame& frame) {
 
 fix_hub::fix_hub(hub_options options) : options_(options) {}
 
-void fix_hub::publish(const fix& value) {
+shared_frame fix_hub::publish(const fix& value) {
   auto frame = std::make_shared<stream_frame>();
   frame->type = stream_frame::kind::fix;
   frame->station = value.station;
@@ -87,9 +87,10 @@ void fix_hub::publish(const fix& value) {
   ++ring.fixes;
   ring.last_seq = std::max(ring.last_seq, value.seq);
   fan_out(shared);
+  return shared;
 }
 
-void fix_hub::publish(const station_event& event) {
+shared_frame fix_hub::publish(const station_event& event) {
   auto frame = std::make_shared<stream_frame>();
   frame->type = stream_frame::kind::state;
   frame->station = event.station;
@@ -100,6 +101,7 @@ void fix_hub::publish(const station_event& event) {
   const std::lock_guard lock(mutex_);
   ++events_;
   fan_out(shared);
+  return shared;
 }
 
 // Called with mutex_ held. try_send never blocks: a full queue drops the subscriber.

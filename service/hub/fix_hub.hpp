@@ -111,8 +111,9 @@ class fix_hub {
  public:
   explicit fix_hub(hub_options options = {});
 
-  void publish(const fix& value);
-  void publish(const station_event& event);
+  // Each returns the frame it made, for the other outputs of the same text (MQTT).
+  shared_frame publish(const fix& value);
+  shared_frame publish(const station_event& event);
 
   std::shared_ptr<subscription> subscribe(boost::asio::any_io_executor ex, stream_filter filter);
 
