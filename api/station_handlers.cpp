@@ -94,10 +94,10 @@ reply openapi(request_context&) {
 }
 
 reply metrics(request_context& ctx) {
-  co_return api_response{200, "text/plain; version=0.0.4; charset=utf-8",
-                         render_metrics(ctx.service.hub().stats(), ctx.service.health(),
-                                        ctx.counters, ctx.service.extra_metrics(),
-                                        ctx.service.mqtt_stats())};
+  co_return api_response{
+      200, "text/plain; version=0.0.4; charset=utf-8",
+      render_metrics(ctx.service.hub().stats(), ctx.service.health(), ctx.counters,
+                     ctx.service.extra_metrics(), ctx.service.mqtt_stats())};
 }
 
 reply stations(request_context& ctx) {

@@ -2,7 +2,7 @@
 
 # Tests and benchmarks see the whole repository (the libraries show only their own folder).
 include_directories(${PROJECT_SOURCE_DIR})
-foreach(sub geo drivers store service api)
+foreach(sub geo drivers store service api mqtt)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -251,7 +251,9 @@ service::mqtt::publisher_options mqtt_options_of(const service::service_config& 
   o.qos = m.qos;
   o.outbox_capacity = m.outbox_size;
   for (const auto& s : c.stations) o.stations.push_back(s.id);
-  o.log = [](const std::string& line) { std::clog << "gyrorts " << line << std::endl; };
+  o.log = [](const std::string& line) {
+    std::clog << "gyrorts " << line << std::endl;
+  };
   return o;
 }
 

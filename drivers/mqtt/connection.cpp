@@ -1,10 +1,11 @@
-// connection.cpp: libmosquitto on an Asio strand: connect, read/write readiness, keepalive, backoff.
+// connection.cpp: libmosquitto on an Asio strand: connect, read/write readiness, keepalive,
+// backoff.
 #include "drivers/mqtt/connection.hpp"
 
-#include <boost/asio/post.hpp>
 #include <fcntl.h>
 #include <mosquitto.h>
 #include <unistd.h>
+#include <boost/asio/post.hpp>
 
 #include <cerrno>
 #include <cstring>
@@ -66,9 +67,9 @@ connection::connection(asio::any_io_executor strand, connection_options options,
       if (options_.ca_file.empty()) {
         check(mosquitto_int_option(mosq_, MOSQ_OPT_TLS_USE_OS_CERTS, 1), "system CA certificates");
       } else {
-        check(mosquitto_tls_set(mosq_, options_.ca_file.c_str(), nullptr, nullptr, nullptr,
-                                nullptr),
-              "CA file");
+        check(
+            mosquitto_tls_set(mosq_, options_.ca_file.c_str(), nullptr, nullptr, nullptr, nullptr),
+            "CA file");
       }
     }
   } catch (...) {
@@ -98,9 +99,9 @@ void connection::start() {
 void connection::attempt() {
   if (stopping_) return;
   const auto& b = options_.broker;
-  const int rc = host_set_ ? mosquitto_reconnect_async(mosq_)
-                           : mosquitto_connect_async(mosq_, b.host.c_str(), b.port,
-                                                     options_.keepalive_s);
+  const int rc = host_set_
+                     ? mosquitto_reconnect_async(mosq_)
+                     : mosquitto_connect_async(mosq_, b.host.c_str(), b.port, options_.keepalive_s);
   host_set_ = true;
   const int fd = mosquitto_socket(mosq_);
   if (rc != MOSQ_ERR_SUCCESS || fd < 0) {
@@ -197,8 +198,8 @@ void connection::arm_misc() {
   });
 }
 
-std::optional<int> connection::publish(const std::string& topic, std::string_view payload,
-                                       int qos, bool retain) {
+std::optional<int> connection::publish(const std::string& topic, std::string_view payload, int qos,
+                                       bool retain) {
   if (!connected_) return std::nullopt;
   int mid = 0;
   const int rc = mosquitto_publish(mosq_, &mid, topic.c_str(), static_cast<int>(payload.size()),

@@ -1,4 +1,5 @@
-// connection.hpp: one MQTT client connection (libmosquitto) driven from an Asio strand by its socket.
+// connection.hpp: one MQTT client connection (libmosquitto) driven from an Asio strand by its
+// socket.
 #pragma once
 
 #include "drivers/mqtt/backoff.hpp"
@@ -45,7 +46,7 @@ struct connection_options {
 
 // Called on the strand, from inside the connection's own calls.
 struct connection_events {
-  std::function<void(bool session_present)> connected;  // CONNACK accepted
+  std::function<void(bool session_present)> connected;          // CONNACK accepted
   std::function<void(const std::string& reason)> disconnected;  // after `connected` only
   std::function<void(int mid)> delivered;  // QoS 1: its PUBACK came; QoS 0: it was written
   std::function<void(const std::string& line)> log;

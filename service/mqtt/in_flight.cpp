@@ -1,7 +1,6 @@
 // in_flight.cpp: the in-flight window of the MQTT publisher.
 #include "service/mqtt/in_flight.hpp"
 
-
 namespace gyrorts::service::mqtt {
 
 bool in_flight::sent(int mid) {

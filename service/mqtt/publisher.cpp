@@ -35,13 +35,21 @@ publisher::publisher(asio::any_io_executor executor, publisher_options options)
       in_flight_(static_cast<std::size_t>(options_.connection.max_inflight), options_.qos) {
   for (const auto& s : options_.stations) status_[s] = std::string(offline);
   auto conn = options_.connection;
-  conn.will = drivers::mqtt::last_will{topics_.service_status(), std::string(offline),
-                                       options_.qos, true};
+  conn.will =
+      drivers::mqtt::last_will{topics_.service_status(), std::string(offline), options_.qos, true};
   drivers::mqtt::connection_events events;
-  events.connected = [this](bool) { on_connected(); };
-  events.disconnected = [this](const std::string&) { on_disconnected(); };
-  events.delivered = [this](int mid) { on_delivered(mid); };
-  events.log = [this](const std::string& line) { log(line); };
+  events.connected = [this](bool) {
+    on_connected();
+  };
+  events.disconnected = [this](const std::string&) {
+    on_disconnected();
+  };
+  events.delivered = [this](int mid) {
+    on_delivered(mid);
+  };
+  events.log = [this](const std::string& line) {
+    log(line);
+  };
   connection_ = std::make_unique<drivers::mqtt::connection>(strand_, std::move(conn), events);
 }
 

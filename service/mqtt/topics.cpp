@@ -39,7 +39,8 @@ std::string topic_prefix_problem(std::string_view prefix) {
   std::size_t start = 0;
   for (;;) {
     const auto slash = prefix.find('/', start);
-    const auto level = prefix.substr(start, slash == std::string_view::npos ? slash : slash - start);
+    const auto level =
+        prefix.substr(start, slash == std::string_view::npos ? slash : slash - start);
     if (auto p = topic_level_problem(level); !p.empty())
       return level.empty() ? "must not have an empty level (a leading, trailing or double '/')"
                            : "has a level that " + p;

@@ -1,4 +1,5 @@
-// broker.hpp: the tests' Mosquitto broker on a free loopback port, and mosquitto_sub/_pub around it.
+// broker.hpp: the tests' Mosquitto broker on a free loopback port, and mosquitto_sub/_pub around
+// it.
 #pragma once
 
 #include "tests/support/child_process.hpp"
@@ -91,18 +92,17 @@ class broker {
       out << "log_type all\n";
       // As root the broker would drop to the user "mosquitto", who cannot write here.
       if (const passwd* pw = ::getpwuid(::geteuid())) out << "user " << pw->pw_name << "\n";
-      if (persistence_)
-        out << "persistence true\npersistence_location " << dir_.string() << "/\n";
+      if (persistence_) out << "persistence true\npersistence_location " << dir_.string() << "/\n";
     }
-    process_ = std::make_unique<test::child_process>(test::child_options{
-        .argv = {program("mosquitto"), "-c", conf.string()},
-        .out = test::output::file(dir_ / "mosquitto.out"),
-        .err = test::output::file(dir_ / "mosquitto.err")});
+    process_ = std::make_unique<test::child_process>(
+        test::child_options{.argv = {program("mosquitto"), "-c", conf.string()},
+                            .out = test::output::file(dir_ / "mosquitto.out"),
+                            .err = test::output::file(dir_ / "mosquitto.err")});
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
     while (!accepts(port)) {
       if (!process_->running() || std::chrono::steady_clock::now() > deadline)
-        throw std::runtime_error("mosquitto did not start on port " + std::to_string(port) +
-                                 ": " + test::read_file(dir_ / "mosquitto.err"));
+        throw std::runtime_error("mosquitto did not start on port " + std::to_string(port) + ": " +
+                                 test::read_file(dir_ / "mosquitto.err"));
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
@@ -135,8 +135,16 @@ class subscriber {
   subscriber(const std::filesystem::path& dir, const std::string& name, std::uint16_t port,
              const std::string& filter, std::vector<std::string> args = {})
       : out_(dir / (name + ".txt")), port_(port) {
-    std::vector<std::string> argv = {program("mosquitto_sub"), "-h", "127.0.0.1", "-p",
-                                     std::to_string(port), "-t", filter, "-v", "-q", "1"};
+    std::vector<std::string> argv = {program("mosquitto_sub"),
+                                     "-h",
+                                     "127.0.0.1",
+                                     "-p",
+                                     std::to_string(port),
+                                     "-t",
+                                     filter,
+                                     "-v",
+                                     "-q",
+                                     "1"};
     argv.insert(argv.end(), args.begin(), args.end());
     process_ = std::make_unique<test::child_process>(test::child_options{
         .argv = argv, .out = test::output::file(out_), .err = test::output::inherit()});
@@ -164,7 +172,8 @@ class subscriber {
   }
   // Publishes probes on `probe_topic` (which the filter must match) until one arrives: the
   // subscription is in place from then on.
-  bool ready(const std::string& probe_topic, std::chrono::seconds timeout = std::chrono::seconds(20)) {
+  bool ready(const std::string& probe_topic,
+             std::chrono::seconds timeout = std::chrono::seconds(20)) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
       publish(port_, probe_topic, "probe");
@@ -181,8 +190,17 @@ class subscriber {
   // mosquitto_pub of one message; its exit code.
   static int publish(std::uint16_t port, const std::string& topic, const std::string& payload,
                      bool retain = false) {
-    std::vector<std::string> argv = {program("mosquitto_pub"), "-h", "127.0.0.1", "-p",
-                                     std::to_string(port), "-t", topic, "-m", payload, "-q", "1"};
+    std::vector<std::string> argv = {program("mosquitto_pub"),
+                                     "-h",
+                                     "127.0.0.1",
+                                     "-p",
+                                     std::to_string(port),
+                                     "-t",
+                                     topic,
+                                     "-m",
+                                     payload,
+                                     "-q",
+                                     "1"};
     if (retain) argv.push_back("-r");
     test::child_process p({.argv = argv, .out = test::output::discard()});
     return p.wait(std::chrono::seconds(10)).value_or(-1);
@@ -196,29 +214,40 @@ class subscriber {
 
 // The retained messages under `filter` now, as a late subscriber gets them
 // (mosquitto_sub --retained-only; it ends after the retained ones, or after `wait_s`).
+// `count` > 0: it ends after that many.
 inline std::vector<received> retained(const std::filesystem::path& dir, std::uint16_t port,
-                                      const std::string& filter, int wait_s = 3) {
+                                      const std::string& filter, int wait_s = 3, int count = 0) {
   static int counter = 0;
   const auto out = dir / ("retained-" + std::to_string(counter++) + ".txt");
-  test::child_process p({.argv = {program("mosquitto_sub"), "-h", "127.0.0.1", "-p",
-                                  std::to_string(port), "-t", filter, "-v", "--retained-only",
-                                  "-W", std::to_string(wait_s)},
-                         .out = test::output::file(out)});
+  std::vector<std::string> argv = {program("mosquitto_sub"),
+                                   "-h",
+                                   "127.0.0.1",
+                                   "-p",
+                                   std::to_string(port),
+                                   "-t",
+                                   filter,
+                                   "-v",
+                                   "--retained-only",
+                                   "-W",
+                                   std::to_string(wait_s)};
+  if (count > 0) argv.insert(argv.end(), {"-C", std::to_string(count)});
+  test::child_process p({.argv = argv, .out = test::output::file(out)});
   p.wait(std::chrono::seconds(wait_s + 10));
   std::vector<received> messages;
   std::istringstream in(test::read_file(out));
   std::string line;
   while (std::getline(in, line)) {
     const auto space = line.find(' ');
-    if (space != std::string::npos) messages.push_back({line.substr(0, space), line.substr(space + 1)});
+    if (space != std::string::npos)
+      messages.push_back({line.substr(0, space), line.substr(space + 1)});
   }
   return messages;
 }
 
 // The payload retained on `topic`, if any.
 inline std::optional<std::string> retained_on(const std::filesystem::path& dir, std::uint16_t port,
-                                              const std::string& topic) {
-  for (const auto& m : retained(dir, port, topic))
+                                              const std::string& topic, int wait_s = 3) {
+  for (const auto& m : retained(dir, port, topic, wait_s, 1))
     if (m.topic == topic) return m.payload;
   return std::nullopt;
 }

@@ -34,10 +34,10 @@ TEST(BrokerUrl, ExplicitPortAndBracketedIpv6) {
 
 TEST(BrokerUrl, RefusesWhatIsNotHostAndPort) {
   for (const char* bad :
-       {"", "tcp://host:1883", "http://host", "mqtt://", "mqtt://:1883", "mqtt://host:",
-        "mqtt://host:0", "mqtt://host:65536", "mqtt://host:99999999999", "mqtt://host:12a",
-        "mqtt://host/topic", "mqtt://host:1883?x=1", "mqtt://user:pw@host", "mqtt://[::1",
-        "mqtt://[::1]x", "mqtt://[]:1883", "MQTT://host"}) {
+       {"", "tcp://host:1883", "http://host", "mqtt://", "mqtt://:1883",
+        "mqtt://host:", "mqtt://host:0", "mqtt://host:65536", "mqtt://host:99999999999",
+        "mqtt://host:12a", "mqtt://host/topic", "mqtt://host:1883?x=1", "mqtt://user:pw@host",
+        "mqtt://[::1", "mqtt://[::1]x", "mqtt://[]:1883", "MQTT://host"}) {
     EXPECT_THROW(parse_broker_url(bad), std::invalid_argument) << bad;
   }
 }

@@ -1,4 +1,5 @@
-// mqtt_config_test.cpp: the mqtt block and site.id: defaults, and each bad value refused by its key.
+// mqtt_config_test.cpp: the mqtt block and site.id: defaults, and each bad value refused by its
+// key.
 #include "api/metrics.hpp"
 #include "service/config/config.hpp"
 
@@ -54,10 +55,14 @@ TEST(MqttConfig, TheDocumentedDefaults) {
 TEST(MqttConfig, EveryKeyRead) {
   auto doc = minimal();
   doc["site"]["id"] = "longwall-8";
-  doc["mqtt"] = {{"url", "mqtts://broker:8884"}, {"ca_file", "/etc/ssl/mine-ca.pem"},
-                 {"client_id", "gyrorts-a"}, {"username", "u"},
-                 {"password", "p"}, {"topic_prefix", "mine/gyrorts"},
-                 {"qos", 0}, {"keepalive_s", 10},
+  doc["mqtt"] = {{"url", "mqtts://broker:8884"},
+                 {"ca_file", "/etc/ssl/mine-ca.pem"},
+                 {"client_id", "gyrorts-a"},
+                 {"username", "u"},
+                 {"password", "p"},
+                 {"topic_prefix", "mine/gyrorts"},
+                 {"qos", 0},
+                 {"keepalive_s", 10},
                  {"outbox_size", 64}};
   const auto c = parse_config(doc);
   EXPECT_EQ(c.site.id, "longwall-8");
@@ -141,11 +146,10 @@ TEST(MqttMetrics, TheFiguresAppearOnlyWithAnMqttOutput) {
   s.in_flight = 5;
   s.connections = 2;
   const auto text = api::render_metrics(hub, health, counters, "", s);
-  for (const char* line :
-       {"\ngyrorts_mqtt_connected 1\n", "\ngyrorts_mqtt_published_total 12\n",
-        "\ngyrorts_mqtt_dropped_total 3\n", "\ngyrorts_mqtt_outbox_depth 4\n",
-        "\ngyrorts_mqtt_in_flight 5\n", "\ngyrorts_mqtt_connections_total 2\n",
-        "# TYPE gyrorts_mqtt_dropped_total counter\n"})
+  for (const char* line : {"\ngyrorts_mqtt_connected 1\n", "\ngyrorts_mqtt_published_total 12\n",
+                           "\ngyrorts_mqtt_dropped_total 3\n", "\ngyrorts_mqtt_outbox_depth 4\n",
+                           "\ngyrorts_mqtt_in_flight 5\n", "\ngyrorts_mqtt_connections_total 2\n",
+                           "# TYPE gyrorts_mqtt_dropped_total counter\n"})
     EXPECT_NE(text.find(line), std::string::npos) << line;
 }
 

@@ -4,11 +4,11 @@
 #include "service/mqtt/publisher.hpp"
 #include "tests/mqtt/broker.hpp"
 
+#include <gtest/gtest.h>
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/use_future.hpp>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <set>
@@ -94,16 +94,17 @@ class rig {
     return log_;
   }
 
-  std::unique_ptr<service::mqtt::publisher> publisher;
-
  private:
-  asio::io_context io_;
+  asio::io_context io_;  // first: it outlives the publisher's strand
   asio::executor_work_guard<asio::io_context::executor_type> work_ = asio::make_work_guard(io_);
   service::fix_hub hub_;
   std::thread thread_;
   bool stopped_ = false;
   std::mutex mutex_;
   std::vector<std::string> log_;
+
+ public:
+  std::unique_ptr<service::mqtt::publisher> publisher;
 };
 
 std::set<std::int64_t> seqs_of(const std::vector<received>& messages) {
@@ -140,8 +141,8 @@ TEST(MqttPublisher, QosOneMessagesInFlightAreResentAfterAReconnect) {
   ASSERT_EQ(r.publisher->stats().connections, 1u)
       << "the publisher reconnected before the subscriber was in place: inconclusive";
 
-  ASSERT_TRUE(eventually([&] { return seqs_of(sub.on("gyrorts-test/resend/a/fix")).size() == 10; },
-                         20s))
+  ASSERT_TRUE(
+      eventually([&] { return seqs_of(sub.on("gyrorts-test/resend/a/fix")).size() == 10; }, 20s))
       << seqs_of(sub.on("gyrorts-test/resend/a/fix")).size() << " of 10 received";
   EXPECT_TRUE(eventually([&] { return r.publisher->stats().in_flight == 0; }, 10s));
   const auto s = r.publisher->stats();

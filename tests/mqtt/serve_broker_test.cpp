@@ -1,5 +1,6 @@
-// serve_broker_test.cpp: `gyrorts serve` publishing to a real Mosquitto, observed with mosquitto_sub:
-// every seq on fix, the retained state, the last will on SIGKILL, a broker restart at QoS 1.
+// serve_broker_test.cpp: `gyrorts serve` publishing to a real Mosquitto, observed with
+// mosquitto_sub: every seq on fix, the retained state, the last will on SIGKILL, a broker restart
+// at QoS 1.
 #include "tests/e2e/e2e_harness.hpp"
 #include "tests/mqtt/broker.hpp"
 
@@ -96,8 +97,8 @@ TEST(MqttServe, EverySeqArrivesOnFixAndStateIsRetainedForALateSubscriber) {
   ASSERT_EQ(site.serve->stop(), 0);
   const auto stored = stored_seqs(site.station);
   ASSERT_GE(stored.size(), 60u);
-  ASSERT_TRUE(eventually([&] { return seqs_in(sub.on(site.topic("fix"))).size() >= stored.size(); },
-                         20s));
+  ASSERT_TRUE(
+      eventually([&] { return seqs_in(sub.on(site.topic("fix"))).size() >= stored.size(); }, 20s));
   const auto got = seqs_in(sub.on(site.topic("fix")));
   std::vector<std::int64_t> missing;
   for (const auto seq : stored)
@@ -163,8 +164,8 @@ TEST(MqttServe, ABrokerRestartMidRunLosesNoFixBeyondTheDroppedCount) {
   ASSERT_TRUE(site.flowing(40, 120s)) << "the station did not track";
 
   ASSERT_EQ(b.stop(), 0);
-  ASSERT_TRUE(eventually([&] { return metric(site.serve->port, "gyrorts_mqtt_connected") == 0; },
-                         20s));
+  ASSERT_TRUE(
+      eventually([&] { return metric(site.serve->port, "gyrorts_mqtt_connected") == 0; }, 20s));
   // Fixes pile up in the outbox while the broker is away.
   ASSERT_TRUE(site.flowing(30, 30s));
   EXPECT_GT(metric(site.serve->port, "gyrorts_mqtt_outbox_depth"), 0);
@@ -187,10 +188,11 @@ TEST(MqttServe, ABrokerRestartMidRunLosesNoFixBeyondTheDroppedCount) {
   std::vector<std::int64_t> missing;
   for (const auto seq : stored)
     if (got.count(seq) == 0) missing.push_back(seq);
-  std::printf("broker restart: %zu fixes stored, %zu distinct received (%zu messages), %zu "
-              "missing, %.0f dropped by the outbox\n",
-              stored.size(), std::set<std::int64_t>(got.begin(), got.end()).size(), got.size(),
-              missing.size(), dropped);
+  std::printf(
+      "broker restart: %zu fixes stored, %zu distinct received (%zu messages), %zu "
+      "missing, %.0f dropped by the outbox\n",
+      stored.size(), std::set<std::int64_t>(got.begin(), got.end()).size(), got.size(),
+      missing.size(), dropped);
   ASSERT_GE(dropped, 0);
   EXPECT_LE(static_cast<double>(missing.size()), dropped)
       << missing.size() << " fixes lost beyond the " << dropped << " the outbox dropped, first "

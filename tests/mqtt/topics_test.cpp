@@ -25,8 +25,8 @@ TEST(Topics, LevelsRefuseSeparatorsWildcardsAndControlCharacters) {
   EXPECT_EQ(topic_level_problem("face-1"), "");
   EXPECT_EQ(topic_level_problem("Face 1 (north)"), "");
   for (const std::string& bad :
-       {std::string(), std::string("a/b"), std::string("a+"), std::string("#"),
-        std::string("a\nb"), std::string(1, '\0'), std::string(257, 'x')})
+       {std::string(), std::string("a/b"), std::string("a+"), std::string("#"), std::string("a\nb"),
+        std::string(1, '\0'), std::string(257, 'x')})
     EXPECT_NE(topic_level_problem(bad), "") << bad;
 }
 
