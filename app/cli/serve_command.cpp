@@ -338,7 +338,12 @@ int serve_command(std::span<char* const> args) {
   // the stations only append to its outbox.
   std::unique_ptr<service::mqtt::publisher> mqtt;
   if (config.mqtt) {
-    mqtt = std::make_unique<service::mqtt::publisher>(io.get_executor(), mqtt_options_of(config));
+    try {
+      mqtt = std::make_unique<service::mqtt::publisher>(io.get_executor(), mqtt_options_of(config));
+    } catch (const std::exception& e) {
+      std::cerr << "gyrorts serve: config error: /mqtt: " << e.what() << "\n";
+      return 2;
+    }
     std::clog << "gyrorts serve: MQTT to " << config.mqtt->url << ", topics "
               << mqtt->topics().site_filter() << std::endl;
   }

@@ -55,11 +55,14 @@ bool config_key_required(const std::string& p) {
       "/stations/0/control_points",
       "/api/tokens/0/token",
       "/api/tokens/0/role",
+      "/mqtt/url",
   };
   // An object is required when a required key lives in it (and it is not itself optional as a
   // whole: `expected` and the token list may be left out).
   if (required.count(p)) return true;
-  if (p == "/targets/0/expected" || p == "/api/tokens" || p == "/api") return false;
+  if (p == "/targets/0/expected" || p == "/api/tokens" || p == "/api" || p == "/mqtt") return false;
+  // A password needs its username.
+  if (p == "/mqtt/username") return true;
   for (const auto& r : required)
     if (r.rfind(p + "/", 0) == 0) return true;
   return false;
@@ -135,6 +138,7 @@ TEST(config_family, every_malformed_config_exits_2_naming_the_key) {
   rules.removal_blame = [](const std::string& p) -> std::string {
     if (p == "/control_points") return "/stations/0/control_points/0";
     if (p == "/targets") return "/stations/0/targets/0";
+    if (p == "/mqtt/username") return "/mqtt/password";
     return p;
   };
   rules.out_of_range = config_out_of_range;
