@@ -96,6 +96,7 @@ class broker {
     }
     process_ = std::make_unique<test::child_process>(
         test::child_options{.argv = {program("mosquitto"), "-c", conf.string()},
+                            .env = {},
                             .out = test::output::file(dir_ / "mosquitto.out"),
                             .err = test::output::file(dir_ / "mosquitto.err")});
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
@@ -147,7 +148,7 @@ class subscriber {
                                      "1"};
     argv.insert(argv.end(), args.begin(), args.end());
     process_ = std::make_unique<test::child_process>(test::child_options{
-        .argv = argv, .out = test::output::file(out_), .err = test::output::inherit()});
+        .argv = argv, .env = {}, .out = test::output::file(out_), .err = test::output::inherit()});
   }
 
   std::vector<received> messages() const {
@@ -202,7 +203,7 @@ class subscriber {
                                      "-q",
                                      "1"};
     if (retain) argv.push_back("-r");
-    test::child_process p({.argv = argv, .out = test::output::discard()});
+    test::child_process p({.argv = argv, .env = {}, .out = test::output::discard(), .err = {}});
     return p.wait(std::chrono::seconds(10)).value_or(-1);
   }
 
@@ -231,7 +232,7 @@ inline std::vector<received> retained(const std::filesystem::path& dir, std::uin
                                    "-W",
                                    std::to_string(wait_s)};
   if (count > 0) argv.insert(argv.end(), {"-C", std::to_string(count)});
-  test::child_process p({.argv = argv, .out = test::output::file(out)});
+  test::child_process p({.argv = argv, .env = {}, .out = test::output::file(out), .err = {}});
   p.wait(std::chrono::seconds(wait_s + 10));
   std::vector<received> messages;
   std::istringstream in(test::read_file(out));
