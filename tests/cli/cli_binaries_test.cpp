@@ -234,6 +234,7 @@ TEST(CliBinaries, RelativePathsInTheConfigAreBesideTheConfigFile) {
   auto doc = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
   doc["database"]["journal_dir"] = "journal";
   doc["database"].erase("url");
+  doc.erase("mqtt");  // its CA file is another test's; no broker is needed here
   const fs::path site = scratch("relative") / "site";
   fs::create_directories(site);
   const fs::path config = site / "gyrorts.json";
