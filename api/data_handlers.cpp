@@ -1,6 +1,9 @@
-// data_handlers.cpp: control points, targets, set-ups, tracks (JSON and GeoJSON) and analysis.
+// data_handlers.cpp: control points, targets, set-ups, tracks (JSON, GeoJSON, grid GeoJSON) and
+// analysis.
 #include "api/handlers.hpp"
 #include "service/hub/fix_json.hpp"
+
+#include <cmath>
 
 namespace gyrorts::api::handlers {
 
@@ -49,18 +52,47 @@ service::result<time_range> range_of(const query_params& query) {
   return time_range{*from, *to};
 }
 
-nlohmann::json geojson_of(const std::vector<service::fix>& fixes, const std::string& crs) {
+// A fix's JSON form without its "type" (GeoJSON's own member of that name is the feature's).
+nlohmann::json feature_properties(const service::fix& f) {
+  nlohmann::json properties = service::fix_to_json(f);
+  properties.erase("type");
+  return properties;
+}
+
+// RFC 7946: WGS 84 longitude, latitude and ellipsoidal height, no "crs" member. The positions are
+// in the geographic CRS of the site's grid (CGCS2000 for the Chinese zones), which RFC 7946
+// readers take as WGS 84: the two agree to a few centimetres (docs/api.md). A fix with no
+// geodetic position has a null geometry.
+nlohmann::json geojson_of(const std::vector<service::fix>& fixes) {
   nlohmann::json features = nlohmann::json::array();
   for (const auto& f : fixes) {
-    nlohmann::json properties = service::fix_to_json(f);
-    properties.erase("type");
-    // GeoJSON's x is the easting and y the northing (as in PostGIS).
+    const auto& g = f.geodetic;
+    const bool known = std::isfinite(g.latitude) && std::isfinite(g.longitude) &&
+                       std::isfinite(g.ellipsoidal_height);
+    nlohmann::json geometry = nullptr;
+    if (known)
+      geometry = {{"type", "Point"},
+                  {"coordinates", {g.longitude, g.latitude, g.ellipsoidal_height}}};
+    features.push_back({
+        {"type", "Feature"},
+        {"geometry", std::move(geometry)},
+        {"properties", feature_properties(f)},
+    });
+  }
+  return {{"type", "FeatureCollection"}, {"features", std::move(features)}};
+}
+
+// The grid form (GeoJSON 2008 with a named "crs"): x the easting, y the northing (as in PostGIS),
+// z the grid height.
+nlohmann::json geojson_grid_of(const std::vector<service::fix>& fixes, const std::string& crs) {
+  nlohmann::json features = nlohmann::json::array();
+  for (const auto& f : fixes) {
     features.push_back({
         {"type", "Feature"},
         {"geometry",
          {{"type", "Point"},
           {"coordinates", {f.position.easting, f.position.northing, f.position.height}}}},
-        {"properties", std::move(properties)},
+        {"properties", feature_properties(f)},
     });
   }
   return {
@@ -122,13 +154,15 @@ reply tracks(request_context& ctx) {
   if (!limit) co_return limit.error();
   q.limit = static_cast<std::size_t>(limit->value_or(1000));
   const std::string_view format = query.get("format").value_or("json");
-  if (format != "json" && format != "geojson") {
-    co_return failure{errc::invalid_value, "'format' must be json or geojson"};
+  if (format != "json" && format != "geojson" && format != "geojson-grid") {
+    co_return failure{errc::malformed, "query parameter 'format' is '" + std::string(format) +
+                                           "': it must be json, geojson or geojson-grid"};
   }
   auto fixes = co_await ctx.service.tracks(q);
   if (!fixes) co_return fixes.error();
-  if (format == "geojson") {
-    api_response r = json_response(geojson_of(*fixes, ctx.service.crs()));
+  if (format != "json") {
+    api_response r = json_response(
+        format == "geojson" ? geojson_of(*fixes) : geojson_grid_of(*fixes, ctx.service.crs()));
     r.content_type = "application/geo+json";
     co_return r;
   }

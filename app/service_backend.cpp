@@ -8,6 +8,8 @@
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/use_awaitable.hpp>
 
+#include <cmath>
+
 namespace gyrorts::app {
 
 namespace asio = boost::asio;
@@ -22,6 +24,7 @@ service_backend::service_backend(asio::any_io_executor blocking_executor,
   const auto& site = nodes_.config().site;
   const auto grid = geo::crs::of_site(site.crs, site.lat_deg, site.lon_deg);
   crs_ = grid.epsg() ? "EPSG:" + std::to_string(grid.epsg()) : grid.definition();
+  site_ = service::site_model{grid, {}, 0.0, site.geoid_separation};
 }
 
 namespace {
@@ -160,7 +163,11 @@ asio::awaitable<result<std::vector<service::fix>>> service_backend::tracks(
     co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");
   if (!store_.tracks) co_return failure(errc::db_unavailable, "no database configured");
   auto call = [this, query] {
-    return store_.tracks(query);
+    auto fixes = store_.tracks(query);
+    // Fixes stored before the geodetic columns existed, until the writer has filled them in.
+    for (auto& f : fixes)
+      if (std::isnan(f.geodetic.latitude)) f.geodetic = site_->geodetic_of(f.position);
+    return fixes;
   };
   co_return co_await blocking<std::vector<service::fix>>(std::move(call));
 }

@@ -66,6 +66,7 @@ class service_backend final : public api::backend {
   service::fix_hub& hub_;
   store_queries store_;
   std::string crs_;
+  std::optional<service::site_model> site_;  // the grid and geoid separation (set in the ctor)
 };
 
 }  // namespace gyrorts::app

@@ -20,6 +20,7 @@ struct crs::impl {
   std::string factors_string;  // the projection as a plain PROJ operation (lam, phi in radians)
   std::string name;
   int epsg = 0;
+  int geographic_epsg = 0;
   double central_meridian_deg = std::nan("");
 };
 
@@ -189,6 +190,8 @@ crs crs::from_definition(std::string_view definition) {
   state->name = pname != nullptr ? pname : "";
   state->epsg = epsg_of(ctx, projected.get());
   state->central_meridian_deg = central_meridian_of(ctx, projected.get());
+  if (const pj_ptr base(proj_crs_get_geodetic_crs(ctx, projected.get())); base)
+    state->geographic_epsg = epsg_of(ctx, base.get());
 
   // proj_factors wants the projection itself: PROJ 9.1 mishandles a CRS whose base geographic CRS
   // is latitude first (EPSG:4490), so export the conversion as a PROJ string (lam, phi radians).
@@ -234,6 +237,9 @@ std::string crs::definition() const {
 }
 int crs::epsg() const {
   return impl_->epsg;
+}
+int crs::geographic_epsg() const {
+  return impl_->geographic_epsg;
 }
 
 grid_point crs::forward(double lat_deg, double lon_deg, double ellipsoidal_height) const {

@@ -48,10 +48,14 @@ class crs {
   std::string name() const;        // PROJ's name, e.g. "CGCS2000 / 3-degree Gauss-Kruger CM 120E"
   std::string definition() const;  // the text it was made from
   int epsg() const;                // EPSG code (PostGIS SRID), 0 if it has none
+  // EPSG code of the geographic CRS it is projected from (4490, CGCS2000, for the Chinese zones),
+  // 0 if PROJ knows none: the CRS of inverse()'s latitude and longitude.
+  int geographic_epsg() const;
 
   // Geodetic -> grid. The returned height is ellipsoidal_height unchanged.
   grid_point forward(double lat_deg, double lon_deg, double ellipsoidal_height = 0.0) const;
-  // Grid -> geodetic.
+  // Grid -> geodetic on the CRS's own datum, through PROJ's inverse (for a transverse Mercator
+  // its default, the exact Poder/Engsager algorithm: round trips agree to well under 1e-9 deg).
   geodetic inverse(double northing, double easting) const;
   // Exact point scale factor and meridian convergence (PROJ's proj_factors).
   projection_factors factors(double lat_deg, double lon_deg) const;

@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace gyrorts::service {
@@ -22,6 +23,16 @@ enum quality_flag : std::uint32_t {
   quality_stale_setup = 1u << 3,      // measured after a tilt jump, before the new set-up
 };
 
+// Where a fix is on the ellipsoid: latitude and longitude (deg) in the geographic CRS of the site's
+// grid (CGCS2000 for the Chinese zones), and the ellipsoidal height (m): the grid height plus the
+// site's geoid separation (docs/method.md, "Geodetic coordinates"). NaN when not known (a fix
+// stored by a release that did not compute them, until it is completed from its grid coordinates).
+struct geodetic_position {
+  double latitude = std::numeric_limits<double>::quiet_NaN();
+  double longitude = std::numeric_limits<double>::quiet_NaN();
+  double ellipsoidal_height = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct fix {
   std::string station;
   std::string target;
@@ -31,6 +42,7 @@ struct fix {
   clock::time_point received_at;
   geo::polar_observation observation;  // hz, v (rad), slope (m)
   geo::grid_point position;            // northing, easting, height
+  geodetic_position geodetic;          // the same point as latitude, longitude, ellipsoidal height
   std::array<double, 9> covariance{};  // 3x3 row-major in (northing, easting, height), m^2
   std::array<double, 3> velocity{};    // Kalman velocity (northing, easting, height), m/s
   geo::grid_point smoothed;            // Kalman position

@@ -8,6 +8,7 @@
 #include "service/analysis/track_analysis.hpp"
 #include "service/config/config.hpp"
 #include "service/hub/fix_json.hpp"
+#include "service/station/station.hpp"
 #include "service/store/queries.hpp"
 
 #include <nlohmann/json.hpp>
@@ -287,6 +288,19 @@ int run(const options& o) {
     }
   }
 
+  // With the config, fixes stored before the geodetic columns existed get theirs here too.
+  std::optional<service::site_model> site;
+  if (config) {
+    try {
+      site = service::site_model{
+          geo::crs::of_site(config->site.crs, config->site.lat_deg, config->site.lon_deg),
+          {},
+          0.0,
+          config->site.geoid_separation};
+    } catch (const std::invalid_argument& e) {
+      throw input_error(o.config_path + ": /site/crs: " + e.what());
+    }
+  }
   service::store::query_client db(o.db);
   std::vector<service::target_track> tracks;
   for (const auto& [id, truth] : wanted) {
@@ -295,6 +309,9 @@ int run(const options& o) {
       std::cerr << "gyrorts report: no fixes of target " << id << " in the range\n";
       return 1;
     }
+    if (site)
+      for (auto& f : fixes)
+        if (std::isnan(f.geodetic.latitude)) f.geodetic = site->geodetic_of(f.position);
     tracks.push_back({id, std::move(fixes), truth, face_of(config ? &*config : nullptr, id)});
   }
 
@@ -304,6 +321,12 @@ int run(const options& o) {
   std::map<std::string, std::vector<service::shearer_pass>> passes;
   for (const auto& t : tracks) {
     nlohmann::json obj{{"target", t.target}, {"n", t.fixes.size()}};
+    // The track's ends as the stream gives them (grid and geodetic coordinates, sigmas).
+    const auto ends = [&t](nlohmann::json& j) {
+      j["first_fix"] = service::fix_to_json(t.fixes.front());
+      j["last_fix"] = service::fix_to_json(t.fixes.back());
+    };
+    ends(obj);
     if (t.truth) {
       const auto cp = control_point_of(o, config ? &*config : nullptr, t.fixes);
       if (!cp) throw input_error("no control point for " + t.target + ": give --control-point");
@@ -311,6 +334,7 @@ int run(const options& o) {
       for (const auto& f : t.fixes) positions.push_back(f.position);
       analyses.push_back(service::analyse_track(t.target, positions, *t.truth, cp->position));
       obj = service::to_json(analyses.back());
+      ends(obj);
       obj["truth"] = point_json(*t.truth);
       obj["control_point"] = point_json(cp->position);
       if (std::none_of(markers.begin(), markers.end(),

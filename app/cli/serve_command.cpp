@@ -285,6 +285,11 @@ int serve_command(std::span<char* const> args) {
   wo.db_url = config.database.url;
   wo.journal_dir = config.database.journal_dir;
   wo.srid = grid.epsg();
+  wo.geographic_srid = grid.geographic_epsg();
+  wo.geodetic = [model = service::site_model{grid, {}, 0.0, config.site.geoid_separation}](
+                    const geo::grid_point& p) {
+    return model.geodetic_of(p);
+  };
   wo.batch_rows = config.database.batch_rows;
   wo.batch_interval = config.database.batch_interval;
   wo.queue_capacity = config.database.queue_capacity;

@@ -15,6 +15,8 @@ site_config read_site(const field_reader& r) {
   site.refraction_k = r.number("refraction_k", 0.13, -2.0, 2.0);
   // The Earth's radii of curvature lie between 6.33e6 m and 6.40e6 m.
   site.earth_radius = r.number("earth_radius", 6371000.0, 6.0e6, 6.5e6);
+  // The geoid departs from the ellipsoid by -107 m to +86 m (EGM2008).
+  site.geoid_separation = r.number("geoid_separation", 0.0, -150.0, 150.0);
   r.finish();
   return site;
 }

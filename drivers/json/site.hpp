@@ -16,6 +16,7 @@ struct site_config {
   double mean_height = 0.0;  // m above the ellipsoid, for the distance reduction
   double refraction_k = 0.13;
   double earth_radius = 6371000.0;
+  double geoid_separation = 0.0;  // m, ellipsoidal height minus grid height (the user's geoid)
 };
 
 // Reads and validates a site block; refuses unknown keys.

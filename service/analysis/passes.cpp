@@ -171,6 +171,8 @@ std::vector<shearer_pass> split_passes(std::span<const fix> track, const pass_op
     p.duration_s = std::chrono::duration<double>(p.end - p.start).count();
     p.start_position = positions[a];
     p.end_position = positions[b];
+    p.start_geodetic = track[p.first].geodetic;
+    p.end_geodetic = track[p.last].geodetic;
     p.direction = s[b] > s[a] ? 1 : -1;
     p.length = std::abs(s[b] - s[a]);
     p.mean_speed = p.duration_s > 0.0 ? p.length / p.duration_s : 0.0;
@@ -183,8 +185,10 @@ std::vector<shearer_pass> split_passes(std::span<const fix> track, const pass_op
 }
 
 nlohmann::json to_json(const shearer_pass& p, bool with_profile) {
-  const auto point = [](const geo::grid_point& g) {
-    return nlohmann::json{{"northing", g.northing}, {"easting", g.easting}, {"height", g.height}};
+  const auto point = [](const geo::grid_point& g, const geodetic_position& d) {
+    return nlohmann::json{{"northing", g.northing},   {"easting", g.easting},
+                          {"height", g.height},       {"latitude", d.latitude},
+                          {"longitude", d.longitude}, {"ellipsoidal_height", d.ellipsoidal_height}};
   };
   nlohmann::json j{
       {"index", p.index},
@@ -193,8 +197,8 @@ nlohmann::json to_json(const shearer_pass& p, bool with_profile) {
       {"end", format_utc(p.end)},
       {"duration_s", p.duration_s},
       {"direction", p.direction},
-      {"start_position", point(p.start_position)},
-      {"end_position", point(p.end_position)},
+      {"start_position", point(p.start_position, p.start_geodetic)},
+      {"end_position", point(p.end_position, p.end_geodetic)},
       {"length", p.length},
       {"mean_speed", p.mean_speed},
       {"line",

@@ -60,9 +60,10 @@ struct shearer_pass {
   clock::time_point start, end;     // measurement epochs of the first and last fix
   double duration_s = 0.0;
   geo::grid_point start_position, end_position;
-  int direction = 0;           // +1 along the face axis, -1 against it
-  double length = 0.0;         // m along the face axis from start to end
-  double mean_speed = 0.0;     // m/s, length / duration
+  geodetic_position start_geodetic, end_geodetic;  // the same two fixes' geodetic positions
+  int direction = 0;                               // +1 along the face axis, -1 against it
+  double length = 0.0;                             // m along the face axis from start to end
+  double mean_speed = 0.0;                         // m/s, length / duration
   line_2d line;                // best-fit (TLS) line of the per-metre means, heading the
                                // direction of travel
   double max_deviation = 0.0;  // m, largest |offset| of the per-metre profile
@@ -75,8 +76,8 @@ struct shearer_pass {
 std::vector<shearer_pass> split_passes(std::span<const fix> track,
                                        const pass_options& options = {});
 
-// {"index","n","start","end","duration_s","direction","start_position":{northing,easting,height},
-//  "end_position","length","mean_speed","line":{"northing","easting","azimuth_deg"},
+// {"index","n","start","end","duration_s","direction","start_position":{northing,easting,height,
+//  latitude,longitude,ellipsoidal_height},"end_position","length","mean_speed","line":{"northing","easting","azimuth_deg"},
 //  "max_deviation","rms_deviation","profile":[{"chainage","offset","n"}]} (profile optional).
 nlohmann::json to_json(const shearer_pass& p, bool with_profile = true);
 

@@ -130,10 +130,19 @@ nlohmann::json fix_to_json(const fix& value) {
       {"northing", value.position.northing},
       {"easting", value.position.easting},
       {"height", value.position.height},
+      {"latitude", value.geodetic.latitude},
+      {"longitude", value.geodetic.longitude},
+      {"ellipsoidal_height", value.geodetic.ellipsoidal_height},
+      // Metres, the geodetic ones too: along the meridian and the parallel they are the grid's
+      // north and east sigmas (the scale factor is within 3e-4 of 1), the height's for the
+      // ellipsoidal height (a constant geoid separation adds no error).
       {"sigma",
        {{"northing", sigma_of(value.covariance[0])},
         {"easting", sigma_of(value.covariance[4])},
-        {"height", sigma_of(value.covariance[8])}}},
+        {"height", sigma_of(value.covariance[8])},
+        {"latitude", sigma_of(value.covariance[0])},
+        {"longitude", sigma_of(value.covariance[4])},
+        {"ellipsoidal_height", sigma_of(value.covariance[8])}}},
       {"velocity",
        {{"northing", value.velocity[0]},
         {"easting", value.velocity[1]},

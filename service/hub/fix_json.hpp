@@ -22,8 +22,10 @@ std::optional<clock::time_point> parse_utc(std::string_view text);
 // Quality flag names of a bit set ("rc_warning", "kalman_rejected", "predicted", "stale_setup").
 nlohmann::json quality_to_json(std::uint32_t quality);
 
-// {"type":"fix","station","target","setup","seq","t","northing","easting","height",
-//  "sigma":{"northing","easting","height"},"velocity":{"northing","easting","height"},"quality":[]}
+// {"type":"fix","station","target","setup","seq","t","northing","easting","height","latitude",
+//  "longitude","ellipsoidal_height","sigma":{"northing","easting","height","latitude","longitude",
+//  "ellipsoidal_height"} (m),"velocity":{"northing","easting","height"},"quality":[]}; an unknown
+// geodetic value is null.
 nlohmann::json fix_to_json(const fix& value);
 // {"type":"state","station","state","reason","t"}
 nlohmann::json event_to_json(const station_event& event);

@@ -48,7 +48,21 @@ site_model site_model::make(const site_config& site, const station_config& stati
   m.reduction.mean_height = site.mean_height;
   m.reduction.grid_scale = factors.scale_factor;
   m.convergence = factors.convergence;
+  m.geoid_separation = site.geoid_separation;
   return m;
+}
+
+geodetic_position site_model::geodetic_of(const geo::grid_point& p) const {
+  geodetic_position out;
+  try {
+    const auto g = grid.inverse(p.northing, p.easting);
+    out.latitude = g.lat_deg;
+    out.longitude = g.lon_deg;
+    out.ellipsoidal_height = p.height + geoid_separation;
+  } catch (const std::invalid_argument&) {
+    // Outside the projection's domain: no geodetic position (NaN), the grid one stands.
+  }
+  return out;
 }
 
 station::station(strand_type strand, station_config config, site_model site,

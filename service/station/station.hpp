@@ -52,7 +52,11 @@ struct site_model {
   geo::crs grid;
   geo::reduction_params reduction;  // grid_scale at the station's approximate position
   double convergence = 0.0;         // rad, at the station
+  double geoid_separation = 0.0;    // m, site.geoid_separation
   static site_model make(const site_config& site, const station_config& station);
+  // A grid point as latitude and longitude (PROJ's inverse of the grid) and ellipsoidal height
+  // (grid height + geoid_separation); NaN where the grid has no inverse.
+  geodetic_position geodetic_of(const geo::grid_point& p) const;
 };
 
 struct station_view_data {

@@ -249,6 +249,7 @@ void station::publish_fix(const drivers::measurement& m, const target_config& ta
   f.received_at = m.received_at;
   f.observation = {m.hz, m.v, m.slope.value_or(0.0)};
   f.position = pf.position;
+  f.geodetic = site_.geodetic_of(pf.position);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
       f.covariance[static_cast<std::size_t>(r * 3 + c)] = pf.covariance(r, c);

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cmath>
+#include <map>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -14,7 +16,7 @@ namespace gyrorts::service::store {
 
 namespace {
 
-constexpr std::size_t staging_columns = 18;
+constexpr std::size_t staging_columns = 21;
 const std::array<std::string, staging_columns> staging_names{"station",
                                                              "target",
                                                              "setup_id",
@@ -32,7 +34,10 @@ const std::array<std::string, staging_columns> staging_names{"station",
                                                              "smoothed_northing",
                                                              "smoothed_easting",
                                                              "smoothed_height",
-                                                             "quality"};
+                                                             "quality",
+                                                             "latitude",
+                                                             "longitude",
+                                                             "ellipsoidal_height"};
 
 template <std::size_t... I>
 auto tie_all(std::array<std::string, staging_columns>& a, std::index_sequence<I...>) {
@@ -109,25 +114,119 @@ int fixes_srid(pqxx::connection& c) {
   return r[0][0].as<int>();
 }
 
-void ensure_fixes_srid(pqxx::connection& c, int srid) {
-  if (srid == 0 || fixes_srid(c) == srid) return;
+namespace {
+
+// The SRID of each view's geom, by view name (absent when the view does not exist).
+std::map<std::string, int> view_srids(pqxx::transaction_base& tx) {
+  std::map<std::string, int> out;
+  for (const auto& row :
+       tx.exec("SELECT f_table_name, srid FROM geometry_columns WHERE f_table_schema = "
+               "current_schema() AND f_table_name IN ('fixes_grid', 'fixes_geographic')"))
+    out[row[0].as<std::string>()] = row[1].as<int>();
+  return out;
+}
+
+std::string point_type(int srid) {
+  return srid > 0 ? "geometry(PointZ, " + std::to_string(srid) + ")" : "geometry(PointZ)";
+}
+
+// The columns both views share: the fix's identity, time, both positions, sigmas and quality.
+constexpr const char* view_columns =
+    "station, seq, target, setup_id, measured_at, northing, easting, height, latitude, longitude,"
+    " ellipsoidal_height, sqrt(greatest(covariance[1], 0)) AS sigma_northing,"
+    " sqrt(greatest(covariance[5], 0)) AS sigma_easting,"
+    " sqrt(greatest(covariance[9], 0)) AS sigma_height, quality";
+
+void create_views(pqxx::transaction_base& tx, int geographic_srid) {
+  tx.exec(std::string("CREATE VIEW fixes_grid AS SELECT ") + view_columns + ", geom FROM fixes");
+  tx.exec(std::string("CREATE VIEW fixes_geographic AS SELECT ") + view_columns +
+          ", ST_SetSRID(ST_MakePoint(longitude, latitude, ellipsoidal_height), " +
+          std::to_string(geographic_srid) + ")::" + point_type(geographic_srid) +
+          " AS geom FROM fixes WHERE latitude IS NOT NULL AND longitude IS NOT NULL"
+          " AND ellipsoidal_height IS NOT NULL");
+  tx.exec(
+      "COMMENT ON VIEW fixes_grid IS 'fixes, geom: x = easting, y = northing, z = height in the "
+      "site grid'");
+  tx.exec(
+      "COMMENT ON VIEW fixes_geographic IS 'fixes, geom: x = longitude, y = latitude (deg), z = "
+      "ellipsoidal height (m) in the geographic CRS of the site grid'");
+}
+
+}  // namespace
+
+void ensure_fixes_layout(pqxx::connection& c, int srid, int geographic_srid) {
+  const auto current_srid = [](pqxx::transaction_base& tx) {
+    return tx
+        .exec(
+            "SELECT srid FROM geometry_columns WHERE f_table_schema = "
+            "current_schema() AND f_table_name = 'fixes' AND f_geometry_column = 'geom'")[0][0]
+        .as<int>();
+  };
+  {
+    pqxx::read_transaction tx(c);
+    const int current = current_srid(tx);
+    const auto views = view_srids(tx);
+    const int grid = srid == 0 ? current : srid;
+    const auto has = [&](const char* name, int want) {
+      const auto it = views.find(name);
+      return it != views.end() && it->second == want;
+    };
+    if (current == grid && has("fixes_grid", grid) && has("fixes_geographic", geographic_srid))
+      return;
+  }
   pqxx::work tx(c);
   tx.exec_params("SELECT pg_advisory_xact_lock($1)", schema_lock_key);
-  const int current = tx.exec(
-                            "SELECT srid FROM geometry_columns WHERE f_table_schema = "
-                            "current_schema() AND f_table_name = 'fixes' AND f_geometry_column = "
-                            "'geom'")[0][0]
-                          .as<int>();
-  if (current == srid) return;
-  const bool empty = tx.exec("SELECT NOT EXISTS (SELECT 1 FROM fixes)")[0][0].as<bool>();
-  if (current != 0 && !empty)
-    throw std::runtime_error("fixes are stored in SRID " + std::to_string(current) +
-                             " but the configuration asks for SRID " + std::to_string(srid) +
-                             ": the CRS of a site with stored fixes cannot change");
-  const std::string s = std::to_string(srid);
-  tx.exec("ALTER TABLE fixes ALTER COLUMN geom TYPE geometry(PointZ, " + s +
-          ") USING ST_SetSRID(geom, " + s + ")");
+  const int current = current_srid(tx);
+  tx.exec("DROP VIEW IF EXISTS fixes_grid");
+  tx.exec("DROP VIEW IF EXISTS fixes_geographic");
+  if (srid != 0 && current != srid) {
+    const bool empty = tx.exec("SELECT NOT EXISTS (SELECT 1 FROM fixes)")[0][0].as<bool>();
+    if (current != 0 && !empty)
+      throw std::runtime_error("fixes are stored in SRID " + std::to_string(current) +
+                               " but the configuration asks for SRID " + std::to_string(srid) +
+                               ": the CRS of a site with stored fixes cannot change");
+    const std::string s = std::to_string(srid);
+    tx.exec("ALTER TABLE fixes ALTER COLUMN geom TYPE geometry(PointZ, " + s +
+            ") USING ST_SetSRID(geom, " + s + ")");
+  }
+  create_views(tx, geographic_srid);
   tx.commit();
+}
+
+std::vector<geodetic_row> fixes_without_geodetic(pqxx::connection& c, std::size_t limit) {
+  pqxx::read_transaction tx(c);
+  std::vector<geodetic_row> out;
+  for (const auto& r :
+       tx.exec("SELECT station, seq, northing, easting, height FROM fixes WHERE latitude IS NULL"
+               " ORDER BY station, seq LIMIT " +
+               std::to_string(limit))) {
+    geodetic_row row;
+    row.station = r[0].as<std::string>();
+    row.seq = r[1].as<std::int64_t>();
+    row.position = {r[2].as<double>(), r[3].as<double>(), r[4].as<double>()};
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
+std::size_t store_geodetic(pqxx::connection& c, std::span<const geodetic_row> rows) {
+  pqxx::work tx(c);
+  std::size_t updated = 0;
+  for (const auto& r : rows) {
+    const auto& g = r.geodetic;
+    if (!std::isfinite(g.latitude) || !std::isfinite(g.longitude) ||
+        !std::isfinite(g.ellipsoidal_height))
+      continue;
+    updated += static_cast<std::size_t>(
+        tx.exec_params("UPDATE fixes SET latitude = $3::float8, longitude = $4::float8,"
+                       " ellipsoidal_height = $5::float8 WHERE station = $1 AND seq = $2"
+                       " AND latitude IS NULL",
+                       r.station, r.seq, format_double(g.latitude), format_double(g.longitude),
+                       format_double(g.ellipsoidal_height))
+            .affected_rows());
+  }
+  tx.commit();
+  return updated;
 }
 
 db_sink::db_sink(pqxx::connection& c, int srid) : c_(c) {
@@ -138,19 +237,24 @@ db_sink::db_sink(pqxx::connection& c, int srid) : c_(c) {
         " station text, target text, setup_id bigint, seq bigint, measured_us bigint,"
         " received_us bigint, hz float8, v float8, slope float8, northing float8, easting float8,"
         " height float8, covariance float8[], velocity float8[], smoothed_northing float8,"
-        " smoothed_easting float8, smoothed_height float8, quality bigint)"
+        " smoothed_easting float8, smoothed_height float8, quality bigint, latitude float8,"
+        " longitude float8, ellipsoidal_height float8)"
         " ON COMMIT DELETE ROWS");
   }
   c_.prepare("gyrorts_fixes_from_staging",
              "INSERT INTO fixes (station, target, setup_id, seq, measured_at, received_at, hz, v,"
              " slope, northing, easting, height, covariance, velocity, smoothed_northing,"
-             " smoothed_easting, smoothed_height, quality, geom)"
+             " smoothed_easting, smoothed_height, quality, latitude, longitude, ellipsoidal_height,"
+             " geom)"
              " SELECT station, target, setup_id, seq, " +
                  micros_to_timestamptz("measured_us") + ", " +
                  micros_to_timestamptz("received_us") +
                  ", hz, v, slope, northing, easting, height, covariance, velocity,"
                  " smoothed_northing, smoothed_easting, smoothed_height, quality,"
-                 " ST_SetSRID(ST_MakePoint(easting, northing, height), " +
+                 // Not known (NaN): NULL, for the writer to fill in.
+                 " NULLIF(latitude, 'NaN'), NULLIF(longitude, 'NaN'),"
+                 " NULLIF(ellipsoidal_height, 'NaN'), ST_SetSRID(ST_MakePoint(easting, northing, "
+                 "height), " +
                  std::to_string(srid) +
                  ") FROM fixes_staging"
                  " ON CONFLICT (station, seq) DO NOTHING");
@@ -196,6 +300,12 @@ batch_result db_sink::write(std::span<const service::fix> fixes,
         append_double(row[14 + i], smoothed[i]);
       }
       row[17] = std::to_string(f.quality);
+      const double geodetic[] = {f.geodetic.latitude, f.geodetic.longitude,
+                                 f.geodetic.ellipsoidal_height};
+      for (std::size_t i = 0; i < 3; ++i) {
+        row[18 + i].clear();
+        append_double(row[18 + i], geodetic[i]);
+      }
       copy << fields;
     }
     copy.complete();

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace gyrorts::service::store {
 
@@ -26,8 +27,22 @@ int fixes_srid(pqxx::connection& c);
 
 // Makes fixes.geom a geometry(PointZ, srid), under the schema advisory lock: changes it when it
 // has no SRID yet, or when the table is empty; throws std::runtime_error naming both SRIDs when
-// fixes are already stored in another one. srid 0 leaves the column as it is.
-void ensure_fixes_srid(pqxx::connection& c, int srid);
+// fixes are already stored in another one. srid 0 leaves the column as it is. Then (re)creates the
+// views fixes_grid (fixes.geom) and fixes_geographic (longitude, latitude, ellipsoidal height as a
+// geometry(PointZ, geographic_srid); no SRID when 0) when they are missing or in other SRIDs.
+void ensure_fixes_layout(pqxx::connection& c, int srid, int geographic_srid);
+
+// A stored fix whose geodetic columns are NULL (stored before they existed), and their values.
+struct geodetic_row {
+  std::string station;
+  std::int64_t seq = 0;
+  geo::grid_point position;
+  service::geodetic_position geodetic;
+};
+// Up to `limit` such fixes, by station and seq.
+std::vector<geodetic_row> fixes_without_geodetic(pqxx::connection& c, std::size_t limit);
+// Stores the finite geodetic values of `rows` (one transaction); the number of rows updated.
+std::size_t store_geodetic(pqxx::connection& c, std::span<const geodetic_row> rows);
 
 // Strings go into PostgreSQL text: a NUL byte or invalid UTF-8 (e.g. a raw instrument reply in an
 // event's reason) would make the whole batch fail, so those bytes become U+FFFD.

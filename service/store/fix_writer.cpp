@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -47,11 +48,13 @@ void sync_path(const std::filesystem::path& file, bool create) {
 
 class fix_writer::connection_state {
  public:
-  connection_state(const std::string& url, int srid) : conn_(connect(url, "gyrorts-writer")) {
-    ensure_fixes_srid(*conn_, srid);
+  connection_state(const std::string& url, int srid, int geographic_srid)
+      : conn_(connect(url, "gyrorts-writer")) {
+    ensure_fixes_layout(*conn_, srid, geographic_srid);
     sink_ = std::make_unique<db_sink>(*conn_, srid);
   }
   db_sink& sink() { return *sink_; }
+  pqxx::connection& connection() { return *conn_; }
   bool dropped() { return connection_dropped(*conn_); }
 
  private:
@@ -165,8 +168,9 @@ bool fix_writer::connect_if_due() {
   if (conn_) return true;
   if (opt_.db_url.empty() || std::chrono::steady_clock::now() < next_connect_) return false;
   try {
-    conn_ = std::make_unique<connection_state>(opt_.db_url, opt_.srid);
+    conn_ = std::make_unique<connection_state>(opt_.db_url, opt_.srid, opt_.geographic_srid);
     db_up_ = true;
+    backfilled_ = !opt_.geodetic;
     return true;
   } catch (const std::exception& e) {
     fail(e.what());
@@ -229,7 +233,10 @@ bool fix_writer::replay_journal() {
     }
     for (std::size_t i = 0; i < contents.entries.size(); ++i) {
       auto& entry = contents.entries[i];
-      if (auto* f = std::get_if<service::fix>(&entry)) chunk.fixes.push_back(std::move(*f));
+      if (auto* f = std::get_if<service::fix>(&entry)) {
+        complete(*f);
+        chunk.fixes.push_back(std::move(*f));
+      }
       if (auto* e = std::get_if<service::station_event>(&entry))
         chunk.events.push_back(std::move(*e));
       if (auto* s = std::get_if<service::setup_record>(&entry))
@@ -251,6 +258,30 @@ bool fix_writer::replay_journal() {
   return true;
 }
 
+void fix_writer::complete(service::fix& f) const {
+  if (opt_.geodetic && std::isnan(f.geodetic.latitude)) f.geodetic = opt_.geodetic(f.position);
+}
+
+// Fills the geodetic columns of stored fixes that have none, a few thousand rows per round so
+// that new batches are not kept waiting.
+void fix_writer::backfill_geodetic() {
+  constexpr std::size_t chunk = 1000;
+  for (int i = 0; i < 5; ++i) {
+    try {
+      auto rows = fixes_without_geodetic(conn_->connection(), chunk);
+      for (auto& r : rows) r.geodetic = opt_.geodetic(r.position);
+      if (!rows.empty()) store_geodetic(conn_->connection(), rows);
+      if (rows.size() < chunk) {
+        backfilled_ = true;
+        return;
+      }
+    } catch (const std::exception& e) {
+      fail(std::string("filling in geodetic coordinates failed: ") + e.what());
+      return;
+    }
+  }
+}
+
 void fix_writer::run() {
   batch b;
   b.fixes.reserve(opt_.queue_capacity);
@@ -269,6 +300,7 @@ void fix_writer::run() {
       if (connect_if_due() && (!replayed_once || journal_.stats().records > 0))
         replayed_once = replay_journal();
       if (!b.empty() && !(conn_ && write_to_db(b, false))) write_to_journal(b);
+      if (conn_ && !backfilled_) backfill_geodetic();
       // A last chance for what submit() sent to the journal while this batch was written.
       if (stop_now && conn_ && journal_.stats().records > 0) replay_journal();
       if (journal_.dirty()) journal_.sync();

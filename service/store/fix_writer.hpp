@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -25,7 +26,11 @@ struct writer_options {
   std::string db_url;                 // empty: no database, every record stays in the journal
   std::filesystem::path journal_dir;  // required
   int srid = 0;                       // SRID of fixes.geom (EPSG code of the CRS); 0: none
-  std::size_t batch_rows = 500;       // a batch is written when this many fixes wait...
+  int geographic_srid = 0;            // SRID of fixes_geographic.geom (its geographic CRS)
+  // A grid point's geodetic position (the site's): fills in fixes that have none (journalled by an
+  // earlier release, or stored before the columns existed). Empty: they stay NULL.
+  std::function<service::geodetic_position(const geo::grid_point&)> geodetic;
+  std::size_t batch_rows = 500;                   // a batch is written when this many fixes wait...
   std::chrono::milliseconds batch_interval{100};  // ...or this long after the last batch
   std::size_t queue_capacity = 100000;            // fixes in memory; beyond, straight to journal
   std::chrono::milliseconds reconnect_interval{1000};
@@ -112,6 +117,8 @@ class fix_writer {
   void overflow(const journal_entry& entry);
   bool connect_if_due();
   bool replay_journal();
+  void complete(service::fix& f) const;
+  void backfill_geodetic();
   bool write_to_db(const batch& b, bool replayed);
   void write_to_journal(const batch& b);
   void fail(const std::string& what);
@@ -133,6 +140,7 @@ class fix_writer {
 
   std::unique_ptr<connection_state> conn_;  // writer thread only
   std::chrono::steady_clock::time_point next_connect_{};
+  bool backfilled_ = false;  // writer thread only: no stored fix of this connection lacks geodetic
 
   std::atomic<bool> db_up_{false};
   std::atomic<std::uint64_t> submitted_{0}, overflowed_{0}, rows_committed_{0}, rows_replayed_{0},

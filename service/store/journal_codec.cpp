@@ -120,7 +120,7 @@ void frame(std::string& out, record_type type, Body&& body) {
   }
 }
 
-std::optional<journal_entry> decode_fix(reader& r) {
+std::optional<journal_entry> decode_fix(reader& r, bool with_geodetic) {
   service::fix f;
   f.station = r.str();
   f.target = r.str();
@@ -140,6 +140,11 @@ std::optional<journal_entry> decode_fix(reader& r) {
   f.smoothed.easting = r.f64();
   f.smoothed.height = r.f64();
   f.quality = r.u32();
+  if (with_geodetic) {
+    f.geodetic.latitude = r.f64();
+    f.geodetic.longitude = r.f64();
+    f.geodetic.ellipsoidal_height = r.f64();
+  }
   if (!r.ok()) return std::nullopt;
   return journal_entry(std::move(f));
 }
@@ -203,7 +208,7 @@ bool is_journal_header(std::string_view bytes) {
 }
 
 void encode_record(const service::fix& f, std::string& out) {
-  frame(out, record_type::fix, [&] {
+  frame(out, record_type::fix_geodetic, [&] {
     put_str(out, f.station);
     put_str(out, f.target);
     put_i64(out, f.setup_id);
@@ -222,6 +227,9 @@ void encode_record(const service::fix& f, std::string& out) {
     put_f64(out, f.smoothed.easting);
     put_f64(out, f.smoothed.height);
     put_u32(out, f.quality);
+    put_f64(out, f.geodetic.latitude);
+    put_f64(out, f.geodetic.longitude);
+    put_f64(out, f.geodetic.ellipsoidal_height);
   });
 }
 
@@ -272,7 +280,10 @@ std::optional<decoded_record> decode_record(std::string_view bytes) {
   std::optional<journal_entry> entry;
   switch (static_cast<record_type>(static_cast<std::uint8_t>(body[0]))) {
     case record_type::fix:
-      entry = decode_fix(r);
+      entry = decode_fix(r, false);
+      break;
+    case record_type::fix_geodetic:
+      entry = decode_fix(r, true);
       break;
     case record_type::event:
       entry = decode_event(r);

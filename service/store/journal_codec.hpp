@@ -21,7 +21,10 @@ inline constexpr std::uint32_t journal_version = 1;
 inline constexpr std::size_t journal_header_size = 16;
 
 // Record layout (little-endian): u32 body length, u32 CRC-32 of the body, then the body: u8 type
-// (1 fix, 2 event, 3 set-up) and the payload. A body longer than this is corrupt.
+// (1 fix, 2 event, 3 set-up, 4 fix with its geodetic position) and the payload. Fixes are written
+// as type 4: type 1's payload followed by latitude, longitude, ellipsoidal height (f64 each). Type
+// 1 records (journalled by earlier releases) are still read, with an unknown (NaN) geodetic
+// position that the writer computes before storing them. A body longer than this is corrupt.
 inline constexpr std::size_t record_prefix_size = 8;
 inline constexpr std::uint32_t max_record_body = 1u << 20;
 // Each string is cut to this many bytes in the journal, so that a record (at most five strings)
@@ -32,7 +35,7 @@ inline constexpr std::size_t max_journal_string = 192u << 10;
 // XOR 0xFFFFFFFF); crc32("123456789") == 0xCBF43926. `seed` continues a previous value.
 std::uint32_t crc32(std::string_view bytes, std::uint32_t seed = 0);
 
-enum class record_type : std::uint8_t { fix = 1, event = 2, setup = 3 };
+enum class record_type : std::uint8_t { fix = 1, event = 2, setup = 3, fix_geodetic = 4 };
 
 using journal_entry = std::variant<service::fix, service::station_event, service::setup_record>;
 

@@ -3,6 +3,7 @@
 
 #include "service/store/pg_util.hpp"
 
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 
@@ -15,10 +16,15 @@ const std::string fix_columns =
     timestamptz_to_micros("received_at") +
     ", hz, v, slope, northing, easting, height, array_to_string(covariance, ','),"
     " array_to_string(velocity, ','), smoothed_northing, smoothed_easting, smoothed_height,"
-    " quality";
+    " quality, latitude, longitude, ellipsoidal_height";
 
 double num(const pqxx::field& f) {
   return parse_double(f.c_str());
+}
+
+// NULL (not yet computed) as NaN.
+double num_or_nan(const pqxx::field& f) {
+  return f.is_null() ? std::numeric_limits<double>::quiet_NaN() : num(f);
 }
 
 template <std::size_t N>
@@ -48,6 +54,7 @@ service::fix to_fix(const pqxx::row& r) {
   parse_array(r[13], f.velocity);
   f.smoothed = {num(r[14]), num(r[15]), num(r[16])};
   f.quality = static_cast<std::uint32_t>(r[17].as<std::int64_t>());
+  f.geodetic = {num_or_nan(r[18]), num_or_nan(r[19]), num_or_nan(r[20])};
   return f;
 }
 

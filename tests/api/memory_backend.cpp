@@ -86,6 +86,8 @@ service::fix memory_backend::make_fix(const std::string& station, const std::str
   f.received_at = f.measured_at + std::chrono::milliseconds(40);
   const double k = static_cast<double>(seq);
   f.position = {4000000.0 + 0.001 * k, 500000.0 + 0.2 * k, -420.0 - 0.0005 * k};
+  // Distinct values to pass through (the geodesy itself is tests/geo's and tests/e2e's).
+  f.geodetic = {36.1302929 + 1e-8 * k, 120.0 + 2.2e-6 * k, -412.5 - 0.0005 * k};
   f.covariance = {1e-4, 0, 0, 0, 4e-4, 0, 0, 0, 9e-4};
   f.velocity = {0.003, 0.6, -0.0015};
   f.quality = seq % 5 == 0 ? service::quality_predicted : service::quality_ok;

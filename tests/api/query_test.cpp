@@ -46,8 +46,26 @@ TEST_F(queries, tracks_of_a_target_oldest_first_with_filters) {
   EXPECT_EQ(ranged.size(), 4u + 3u);
 }
 
-TEST_F(queries, tracks_as_geojson_in_the_configured_crs) {
+TEST_F(queries, tracks_as_rfc7946_geojson) {
   auto r = get("/tracks?target=t1&station=s1&format=geojson");
+  ASSERT_EQ(r.status, 200u);
+  EXPECT_EQ(r.headers[http::field::content_type], "application/geo+json");
+  const auto j = r.json();
+  EXPECT_EQ(j["type"], "FeatureCollection");
+  EXPECT_FALSE(j.contains("crs"));
+  ASSERT_EQ(j["features"].size(), 10u);
+  const auto f = memory_backend::make_fix("s1", "t1", 1);
+  const auto& g = j["features"][0]["geometry"];
+  EXPECT_EQ(g["type"], "Point");
+  EXPECT_EQ(g["coordinates"], nlohmann::json::array({f.geodetic.longitude, f.geodetic.latitude,
+                                                     f.geodetic.ellipsoidal_height}));
+  EXPECT_EQ(j["features"][0]["properties"]["seq"], 1);
+  EXPECT_EQ(j["features"][0]["properties"]["northing"], f.position.northing);
+  EXPECT_FALSE(j["features"][0]["properties"].contains("type"));
+}
+
+TEST_F(queries, tracks_as_geojson_in_the_configured_grid) {
+  auto r = get("/tracks?target=t1&station=s1&format=geojson-grid");
   ASSERT_EQ(r.status, 200u);
   EXPECT_EQ(r.headers[http::field::content_type], "application/geo+json");
   const auto j = r.json();
@@ -62,11 +80,24 @@ TEST_F(queries, tracks_as_geojson_in_the_configured_crs) {
   EXPECT_EQ(j["features"][0]["properties"]["seq"], 1);
 }
 
+TEST_F(queries, tracks_in_an_unknown_format_are_refused_naming_it) {
+  for (const char* format : {"xml", "GeoJSON", "geojson-wgs84", ""}) {
+    auto r = get(std::string("/tracks?target=t1&format=") + format);
+    EXPECT_EQ(r.status, 400u) << format;
+    const auto j = r.json();
+    EXPECT_EQ(j["error"]["code"], "malformed") << r.body;
+    EXPECT_NE(j["error"]["message"].get<std::string>().find("format"), std::string::npos);
+    EXPECT_NE(j["error"]["message"].get<std::string>().find(std::string("'") + format + "'"),
+              std::string::npos)
+        << r.body;
+  }
+}
+
 TEST_F(queries, tracks_errors) {
   EXPECT_EQ(get("/tracks").status, 400u);
   EXPECT_EQ(get("/tracks?target=").status, 400u);
   EXPECT_EQ(get("/tracks?target=t9").status, 404u);
-  EXPECT_EQ(get("/tracks?target=t1&format=xml").status, 422u);
+  EXPECT_EQ(get("/tracks?target=t1&format=xml").status, 400u);
   EXPECT_EQ(get("/tracks?target=t1&from=soon").status, 400u);
   EXPECT_EQ(get("/tracks?target=t1&from=2024-02-01T00:00:00Z&to=2024-01-01T00:00:00Z").status,
             422u);

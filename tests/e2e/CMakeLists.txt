@@ -30,7 +30,7 @@ endfunction()
 
 e2e_add_test(e2e_tests TIMEOUT 360
   SOURCES backend_test.cpp stream_test.cpp fault_test.cpp kill_test.cpp reboot_test.cpp
-    replay_test.cpp)
+    replay_test.cpp geodetic_test.cpp)
 # The wall-clock jump test preloads libfaketime into `gyrorts serve`, and before it this shim (no
 # sanitizers: it is loaded ahead of their runtime), which keeps libfaketime away from the
 # service's monotonic timerfd (see the file's head).

@@ -106,7 +106,7 @@ struct station_spec {
 // in `dir`, and the e2e tokens. `api` and `database` are merged into those sections.
 inline json demo_config(const scratch_dir& dir, const std::vector<station_spec>& stations,
                         const std::string& target_id, double rate_hz, const json& api = {},
-                        const json& database = {}) {
+                        const json& database = {}, const json& site = {}) {
   auto doc = read_json_file(std::filesystem::path(GYRORTS_SOURCE_DIR) / "config/demo-face.json");
   doc["database"] = {{"journal_dir", (dir / "journal").string()}};
   if (database.is_object()) doc["database"].update(database);
@@ -116,6 +116,7 @@ inline json demo_config(const scratch_dir& dir, const std::vector<station_spec>&
       json::array({{{"token", operator_token}, {"role", "operator"}, {"name", "e2e operator"}},
                    {{"token", viewer_token}, {"role", "viewer"}, {"name", "e2e viewer"}}});
   if (api.is_object()) doc["api"].update(api);
+  if (site.is_object()) doc["site"].update(site);
   doc["targets"][0]["id"] = target_id;
   const auto face = doc["stations"][0];
   doc["stations"] = json::array();
@@ -253,6 +254,7 @@ struct site_options {
   bool static_target = false;
   json api = json::object();
   json database = json::object();
+  json site = json::object();  // merged into the config's site block
   std::map<std::string, std::string> serve_env;
   std::string url = db_url();
 };
@@ -265,7 +267,7 @@ class single_site {
         target(unique_id("tg")),
         sim(dir, "sim", demo_scene(options.rate_hz, options.static_target)),
         config(demo_config(dir, {{station, sim.geocom_port}}, target, options.rate_hz, options.api,
-                           options.database)) {
+                           options.database, options.site)) {
     start();
   }
   ~single_site() {

@@ -33,3 +33,8 @@ target_compile_options(geo_allocation_tests PRIVATE
 gyrorts_add_test(geo_command_tests LABEL unit
   SOURCES geo_command_test.cpp ${PROJECT_SOURCE_DIR}/app/cli/geo_command.cpp
   LIBS gyrorts_geo gyrorts_cli nlohmann_json::nlohmann_json)
+
+# crs::inverse against GeographicLib's TransverseMercatorProj, run as a child process.
+gyrorts_add_test(geo_oracle_tests LABEL unit
+  SOURCES crs_oracle_test.cpp
+  LIBS gyrorts_geo Threads::Threads)

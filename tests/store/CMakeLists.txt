@@ -8,7 +8,7 @@ gyrorts_add_test(store_journal_tests LABEL unit
   LIBS store_test_support)
 
 gyrorts_add_test(store_integration_tests LABEL integration
-  SOURCES migrations_test.cpp writer_test.cpp queries_test.cpp
+  SOURCES migrations_test.cpp writer_test.cpp queries_test.cpp geodetic_test.cpp
   LIBS store_test_support gyrorts_app
   TIMEOUT 120)
 

@@ -76,6 +76,40 @@ TEST(JournalCodec, RoundTripsEveryKind) {
   EXPECT_TRUE(rest.empty());
 }
 
+TEST(JournalCodec, FixesOfEarlierReleasesAreReadWithoutGeodeticPosition) {
+  // An earlier release wrote type 1: this release's type 4 body without the last three doubles.
+  const auto f = make_fix("st-1", 9);
+  std::string current;
+  service::store::encode_record(f, current);
+  EXPECT_EQ(static_cast<std::uint8_t>(current[8]),
+            static_cast<std::uint8_t>(service::store::record_type::fix_geodetic));
+  std::string body = current.substr(8, current.size() - 8 - 24);
+  body[0] = static_cast<char>(service::store::record_type::fix);
+  std::string old(8, '\0');
+  const auto put = [&old](std::size_t at, std::uint32_t v) {
+    for (std::size_t i = 0; i < 4; ++i) old[at + i] = static_cast<char>((v >> (8 * i)) & 0xFFu);
+  };
+  put(0, static_cast<std::uint32_t>(body.size()));
+  put(4, service::store::crc32(body));
+  old += body;
+  const auto decoded = service::store::decode_record(old);
+  ASSERT_TRUE(decoded);
+  EXPECT_EQ(decoded->size, old.size());
+  auto expected = f;
+  expected.geodetic = {};  // unknown: NaN, for the writer to compute
+  const auto& got = std::get<service::fix>(decoded->entry);
+  expect_same(got, expected);
+  EXPECT_TRUE(std::isnan(got.geodetic.latitude));
+  // A type 4 body cut to type 1's length is no longer a valid type 4 record.
+  std::string cut = current.substr(8, current.size() - 8 - 24);
+  std::string bad(8, '\0');
+  for (std::size_t i = 0; i < 4; ++i) {
+    bad[i] = static_cast<char>((cut.size() >> (8 * i)) & 0xFFu);
+    bad[4 + i] = static_cast<char>((service::store::crc32(cut) >> (8 * i)) & 0xFFu);
+  }
+  EXPECT_FALSE(service::store::decode_record(bad + cut));
+}
+
 TEST(JournalCodec, EveryTruncationAndEveryFlippedByteIsRejected) {
   std::string rec;
   service::store::encode_record(make_fix("st-1", 7), rec);

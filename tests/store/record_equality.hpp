@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace gyrorts::store_test {
 
 // Exact equality of every field (doubles compared bit for bit through ==).
@@ -29,6 +31,14 @@ inline void expect_same(const service::fix& a, const service::fix& b) {
   EXPECT_EQ(a.smoothed.easting, b.smoothed.easting);
   EXPECT_EQ(a.smoothed.height, b.smoothed.height);
   EXPECT_EQ(a.quality, b.quality);
+  // Unknown (NaN) on both sides counts as the same.
+  const auto same = [](double x, double y) {
+    return (std::isnan(x) && std::isnan(y)) || x == y;
+  };
+  EXPECT_TRUE(same(a.geodetic.latitude, b.geodetic.latitude)) << a.geodetic.latitude;
+  EXPECT_TRUE(same(a.geodetic.longitude, b.geodetic.longitude)) << a.geodetic.longitude;
+  EXPECT_TRUE(same(a.geodetic.ellipsoidal_height, b.geodetic.ellipsoidal_height))
+      << a.geodetic.ellipsoidal_height;
 }
 
 inline void expect_same(const service::station_event& a, const service::station_event& b) {

@@ -176,6 +176,7 @@ service::fix make_fix(const std::string& station, std::int64_t seq) {
   f.velocity = {0.2 + s * 1e-5, -0.0125, 1.0 / 3.0};
   f.smoothed = {f.position.northing + 0.0011, f.position.easting - 0.0007,
                 f.position.height + 0.0003};
+  f.geodetic = {34.3312345678 + s * 1.7e-10, 117.004912345 - s * 7.9e-11, -520.123 + s * 1e-4};
   f.quality =
       seq % 3 == 0 ? service::quality_rc_warning | service::quality_predicted : service::quality_ok;
   return f;
