@@ -186,9 +186,12 @@ std::vector<shearer_pass> split_passes(std::span<const fix> track, const pass_op
 
 nlohmann::json to_json(const shearer_pass& p, bool with_profile) {
   const auto point = [](const geo::grid_point& g, const geodetic_position& d) {
-    return nlohmann::json{{"northing", g.northing},   {"easting", g.easting},
-                          {"height", g.height},       {"latitude", d.latitude},
-                          {"longitude", d.longitude}, {"ellipsoidal_height", d.ellipsoidal_height}};
+    return nlohmann::json{{"northing", g.northing},
+                          {"easting", g.easting},
+                          {"height", g.height},
+                          {"latitude", number_or_null(d.latitude)},
+                          {"longitude", number_or_null(d.longitude)},
+                          {"ellipsoidal_height", number_or_null(d.ellipsoidal_height)}};
   };
   nlohmann::json j{
       {"index", p.index},

@@ -110,6 +110,10 @@ std::optional<clock::time_point> parse_utc(std::string_view text) {
   return clock::time_point{duration_cast<clock::duration>(tp.time_since_epoch())};
 }
 
+nlohmann::json number_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
 nlohmann::json quality_to_json(std::uint32_t quality) {
   nlohmann::json flags = nlohmann::json::array();
   if ((quality & quality_rc_warning) != 0) flags.push_back("rc_warning");
@@ -130,9 +134,9 @@ nlohmann::json fix_to_json(const fix& value) {
       {"northing", value.position.northing},
       {"easting", value.position.easting},
       {"height", value.position.height},
-      {"latitude", value.geodetic.latitude},
-      {"longitude", value.geodetic.longitude},
-      {"ellipsoidal_height", value.geodetic.ellipsoidal_height},
+      {"latitude", number_or_null(value.geodetic.latitude)},
+      {"longitude", number_or_null(value.geodetic.longitude)},
+      {"ellipsoidal_height", number_or_null(value.geodetic.ellipsoidal_height)},
       // Metres, the geodetic ones too: along the meridian and the parallel they are the grid's
       // north and east sigmas (the scale factor is within 3e-4 of 1), the height's for the
       // ellipsoidal height (a constant geoid separation adds no error).

@@ -19,6 +19,10 @@ std::string format_utc(clock::time_point t);
 // malformed or out of range.
 std::optional<clock::time_point> parse_utc(std::string_view text);
 
+// A number, or null when it is not finite (an unknown geodetic value): null compares equal to
+// null, where NaN would not.
+nlohmann::json number_or_null(double value);
+
 // Quality flag names of a bit set ("rc_warning", "kalman_rejected", "predicted", "stale_setup").
 nlohmann::json quality_to_json(std::uint32_t quality);
 
