@@ -175,9 +175,9 @@ TEST(E2EBackend, SetupsEventsTracksAndAnalysisFromPostgres) {
     ASSERT_NE(it, by_seq.end()) << fixes[i].dump();
     EXPECT_EQ(fixes[i], it->second) << "seq " << it->first;
   }
-  // GeoJSON: [easting, northing, height] of the same fixes, in the configured CRS.
+  // Grid GeoJSON: [easting, northing, height] of the same fixes, in the configured CRS.
   const auto geo = http_get(port,
-                            "/api/v1/tracks?format=geojson&target=" + site.target +
+                            "/api/v1/tracks?format=geojson-grid&target=" + site.target +
                                 "&station=" + site.station + "&limit=100000",
                             viewer_token);
   ASSERT_EQ(geo.status, 200);

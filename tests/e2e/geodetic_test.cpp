@@ -128,7 +128,8 @@ TEST(E2EGeodetic, EveryOutputAgreesWithGeographicLib) {
   ASSERT_EQ(tracks.status, 200) << tracks.body;
   std::map<std::int64_t, grid_fix> tracks_grid;
   std::map<std::int64_t, geodetic_fix> in_tracks;
-  for (const auto& f : tracks.doc()["fixes"]) {
+  const auto tracks_doc = tracks.doc();
+  for (const auto& f : tracks_doc["fixes"]) {
     const auto seq = f["seq"].get<std::int64_t>();
     if (!grid.contains(seq)) continue;
     tracks_grid[seq] = {f["northing"], f["easting"], f["height"]};
@@ -160,7 +161,7 @@ TEST(E2EGeodetic, EveryOutputAgreesWithGeographicLib) {
   const auto geojson_path = site.dir / "tracks.geojson";
   write_json_file(geojson_path, geo.doc());
   const std::size_t n = geo.doc()["features"].size();
-  ASSERT_EQ(n, tracks.doc()["fixes"].size());
+  ASSERT_EQ(n, tracks_doc["fixes"].size());
   {
     const auto info = ogrinfo(site.dir, {"-ro", "-so", "-al", geojson_path.string()});
     EXPECT_EQ(summary_value(info, "Feature Count"), std::to_string(n)) << info;
