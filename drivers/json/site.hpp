@@ -17,7 +17,7 @@ struct site_config {
   double refraction_k = 0.13;
   double earth_radius = 6371000.0;
   double geoid_separation = 0.0;  // m, ellipsoidal height minus grid height (the user's geoid)
-  std::string id = "site";  // names the site in the MQTT topics
+  std::string id = "site";        // names the site in the MQTT topics
 };
 
 // Reads and validates a site block; refuses unknown keys.

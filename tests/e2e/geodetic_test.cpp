@@ -230,6 +230,28 @@ TEST(E2EGeodetic, EveryOutputAgreesWithGeographicLib) {
       EXPECT_NEAR(points.at(seq)[1], g.northing, 1e-8) << seq;
     }
   }
+  // gyrorts report: the track's first and last fix, in the stream's form, from PostgreSQL.
+  {
+    const auto out = site.dir / "report.json";
+    test::child_process report({{GYRORTS_E2E_SERVE_BIN, "report", "--db", site.options.url,
+                                 "--target", site.target, "--format", "json", "--passes"},
+                                {},
+                                test::output::file(out),
+                                test::output::inherit()});
+    const auto status = report.wait(std::chrono::seconds(60));
+    ASSERT_TRUE(status && *status == 0) << "gyrorts report failed";
+    const auto doc = nlohmann::json::parse(test::read_file(out));
+    std::map<std::int64_t, grid_fix> ends_grid;
+    std::map<std::int64_t, geodetic_fix> ends;
+    for (const char* key : {"first_fix", "last_fix"}) {
+      ASSERT_TRUE(doc.contains(key)) << doc.dump();
+      const auto& f = doc[key];
+      const auto seq = f["seq"].get<std::int64_t>();
+      ends_grid[seq] = {f["northing"], f["easting"], f["height"]};
+      ends[seq] = {f["latitude"], f["longitude"], f["ellipsoidal_height"]};
+    }
+    expect_oracle(ends_grid, ends, "gyrorts report");
+  }
   EXPECT_EQ(site.serve->stop(), 0);
 }
 

@@ -3,6 +3,7 @@
 // at QoS 1.
 #include "tests/e2e/e2e_harness.hpp"
 #include "tests/mqtt/broker.hpp"
+#include "tests/support/geographiclib_oracle.hpp"
 
 #include <gtest/gtest.h>
 
@@ -121,6 +122,21 @@ TEST(MqttServe, EverySeqArrivesOnFixAndStateIsRetainedForALateSubscriber) {
     ++compared;
   }
   EXPECT_GE(compared, 60u);
+  // Its geodetic position is GeographicLib's for its grid position (EPSG:4548, central meridian
+  // 117 E, of the demo face), to 1e-9 degrees.
+  std::vector<std::pair<double, double>> grid;
+  for (const auto& [seq, f] : by_seq)
+    grid.emplace_back(f["northing"].get<double>(), f["easting"].get<double>());
+  const auto oracle = test::oracle_inverse(test::tm_zone{117.0}, grid);
+  ASSERT_EQ(oracle.size(), by_seq.size());
+  std::size_t i = 0;
+  for (const auto& [seq, f] : by_seq) {
+    EXPECT_NEAR(f["latitude"].get<double>(), oracle[i].lat_deg, 1e-9) << "seq " << seq;
+    EXPECT_NEAR(f["longitude"].get<double>(), oracle[i].lon_deg, 1e-9) << "seq " << seq;
+    EXPECT_DOUBLE_EQ(f["ellipsoidal_height"].get<double>(), f["height"].get<double>())
+        << "seq " << seq;  // no geoid_separation configured
+    ++i;
+  }
 
   // A clean shutdown: the station and the service say offline themselves.
   EXPECT_EQ(retained_on(site.dir.path(), b.port, site.topic("status")), "offline");
