@@ -15,7 +15,7 @@ ARG BINARIES=build
 FROM ${BASE} AS build
 # The packages scripts/bootstrap installs (tests/container checks that the two lists agree) but
 # those only the host's browser, e2e and container tests and the demo's stream line use, named on the next line:
-# host-only packages: chromium fonts-dejavu-core podman runc catatonit debootstrap python3-yaml faketime python3-websocket mosquitto mosquitto-clients gdal-bin geographiclib-tools
+# host-only packages: chromium fonts-dejavu-core podman runc catatonit debootstrap python3-yaml faketime python3-websocket mosquitto mosquitto-clients openssl gdal-bin geographiclib-tools
 ARG BUILD_PACKAGES="build-essential g++ cmake ninja-build pkg-config git ca-certificates \
   clang clang-format libclang-rt-14-dev \
   libboost1.81-dev \

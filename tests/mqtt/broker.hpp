@@ -66,13 +66,39 @@ inline bool accepts(std::uint16_t port) {
 
 // `mosquitto -c` with a conf of its own in `dir`: one loopback listener, anonymous clients, and
 // with `persistence` its database in `dir` (kept across stop() and start()).
+// A server certificate and its key (PEM) for a TLS listener.
+struct tls_files {
+  std::filesystem::path cert, key;
+};
+
+// A self-signed certificate for 127.0.0.1 (its own CA) made by the openssl command line.
+inline tls_files self_signed_certificate(const std::filesystem::path& dir,
+                                         const std::string& name) {
+  std::filesystem::create_directories(dir);
+  const tls_files files{dir / (name + ".crt"), dir / (name + ".key")};
+  test::child_process tool(test::child_options{
+      .argv = {program("openssl"), "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout",
+               files.key.string(), "-out", files.cert.string(), "-days", "2", "-subj",
+               "/CN=127.0.0.1", "-addext", "subjectAltName=IP:127.0.0.1"},
+      .env = {},
+      .out = test::output::file(dir / (name + ".out")),
+      .err = test::output::file(dir / (name + ".err"))});
+  const auto status = tool.wait(std::chrono::seconds(60));
+  if (!status || *status != 0)
+    throw std::runtime_error("openssl failed: " + test::read_file(dir / (name + ".err")));
+  return files;
+}
+
 class broker {
  public:
-  broker(std::filesystem::path dir, bool persistence = false)
-      : dir_(std::move(dir)), persistence_(persistence) {
+  // With `tls`, a second listener (tls_port) takes TLS connections with that certificate.
+  broker(std::filesystem::path dir, bool persistence = false,
+         std::optional<tls_files> tls = std::nullopt)
+      : dir_(std::move(dir)), persistence_(persistence), tls_(std::move(tls)) {
     std::filesystem::create_directories(dir_);
     for (int attempt = 0;; ++attempt) {
       port = free_port();
+      if (tls_) tls_port = free_port();
       try {
         start();
         return;
@@ -93,6 +119,9 @@ class broker {
       // As root the broker would drop to the user "mosquitto", who cannot write here.
       if (const passwd* pw = ::getpwuid(::geteuid())) out << "user " << pw->pw_name << "\n";
       if (persistence_) out << "persistence true\npersistence_location " << dir_.string() << "/\n";
+      if (tls_)
+        out << "listener " << tls_port << " 127.0.0.1\nallow_anonymous true\ncertfile "
+            << tls_->cert.string() << "\nkeyfile " << tls_->key.string() << "\n";
     }
     process_ = std::make_unique<test::child_process>(
         test::child_options{.argv = {program("mosquitto"), "-c", conf.string()},
@@ -100,7 +129,7 @@ class broker {
                             .out = test::output::file(dir_ / "mosquitto.out"),
                             .err = test::output::file(dir_ / "mosquitto.err")});
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
-    while (!accepts(port)) {
+    while (!accepts(port) || (tls_ && !accepts(tls_port))) {
       if (!process_->running() || std::chrono::steady_clock::now() > deadline)
         throw std::runtime_error("mosquitto did not start on port " + std::to_string(port) + ": " +
                                  test::read_file(dir_ / "mosquitto.err"));
@@ -116,10 +145,12 @@ class broker {
 
   std::string url() const { return "mqtt://127.0.0.1:" + std::to_string(port); }
   std::uint16_t port = 0;
+  std::uint16_t tls_port = 0;  // with tls only
 
  private:
   std::filesystem::path dir_;
   bool persistence_;
+  std::optional<tls_files> tls_;
   std::unique_ptr<test::child_process> process_;
 };
 

@@ -1,5 +1,6 @@
 // publisher_broker_test.cpp: the MQTT publisher against a real Mosquitto: QoS 1 messages in flight
-// are resent after a reconnect, a full outbox drops its oldest, statuses are retained.
+// are resent after a reconnect, a full outbox drops its oldest, statuses are retained, mqtts://
+// checks the broker's certificate.
 #include "service/hub/fix_hub.hpp"
 #include "service/mqtt/publisher.hpp"
 #include "tests/mqtt/broker.hpp"
@@ -41,9 +42,10 @@ bool eventually(F&& done, std::chrono::milliseconds timeout) {
 class rig {
  public:
   rig(std::uint16_t port, std::size_t outbox, std::chrono::milliseconds backoff,
-      const std::string& site) {
+      const std::string& site, const std::string& ca_file = "") {
     service::mqtt::publisher_options o;
-    o.connection.broker = {"127.0.0.1", port, false};
+    o.connection.broker = {"127.0.0.1", port, !ca_file.empty()};
+    o.connection.ca_file = ca_file;
     o.connection.client_id = "gyrorts-test-" + site;
     o.connection.keepalive_s = 5;
     o.connection.backoff_first = backoff;
@@ -209,6 +211,34 @@ TEST(MqttPublisher, StateAndStatusesAreRetainedAndTheShutdownSaysOffline) {
   EXPECT_EQ(retained_on(dir, b.port, "gyrorts-test/retain/a/status"), "offline");
   EXPECT_EQ(retained_on(dir, b.port, "gyrorts-test/retain/service/status"), "offline");
   EXPECT_EQ(r.publisher->stats().queued, 0u);
+}
+
+// mqtts:// with a CA file: the publisher reaches a broker's TLS listener whose certificate that CA
+// signed (the fixes arrive, read by mosquitto_sub on the broker's plain listener), and refuses one
+// that another CA signed (nothing arrives, the publisher never says it is connected).
+TEST(MqttPublisher, MqttsVerifiesTheBrokerAgainstTheCaFile) {
+  const auto dir = scratch("tls");
+  const auto server = self_signed_certificate(dir / "certs", "server");
+  const auto stranger = self_signed_certificate(dir / "certs", "stranger");
+  broker b(dir / "broker", false, server);
+  subscriber sub(dir, "sub", b.port, "gyrorts-test/#");
+  ASSERT_TRUE(sub.ready("gyrorts-test/probe"));
+  {
+    rig r(b.tls_port, 100, 200ms, "tls-ok", server.cert.string());
+    ASSERT_TRUE(eventually([&] { return r.publisher->stats().connected; }, 20s));
+    for (std::int64_t seq = 1; seq <= 5; ++seq) r.fix(seq);
+    ASSERT_TRUE(
+        eventually([&] { return seqs_of(sub.on("gyrorts-test/tls-ok/a/fix")).size() == 5; }, 20s));
+    EXPECT_EQ(seqs_of(sub.on("gyrorts-test/tls-ok/a/fix")),
+              (std::set<std::int64_t>{1, 2, 3, 4, 5}));
+  }
+  {
+    rig r(b.tls_port, 100, 200ms, "tls-refused", stranger.cert.string());
+    for (std::int64_t seq = 1; seq <= 5; ++seq) r.fix(seq);
+    std::this_thread::sleep_for(3s);  // several attempts at the 200 ms backoff
+    EXPECT_FALSE(r.publisher->stats().connected);
+    EXPECT_TRUE(sub.on("gyrorts-test/tls-refused/a/fix").empty());
+  }
 }
 
 }  // namespace
