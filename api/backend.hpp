@@ -100,11 +100,16 @@ class backend {
   virtual nlohmann::json control_points() = 0;
   virtual nlohmann::json targets() = 0;
   // Replace them; the backend validates (errc::invalid_value naming the JSON pointer, or
-  // errc::malformed for wrong types) and persists. On success returns the new list.
+  // errc::malformed for wrong types) and stores the list as a new version by `actor` (the token's
+  // name) before it answers; with no database, or the database down, nothing changes
+  // (errc::db_unavailable). On success returns the new list.
   virtual boost::asio::awaitable<result<nlohmann::json>> put_control_points(
-      const nlohmann::json& list) = 0;
-  virtual boost::asio::awaitable<result<nlohmann::json>> put_targets(
-      const nlohmann::json& list) = 0;
+      const nlohmann::json& list, const std::string& actor) = 0;
+  virtual boost::asio::awaitable<result<nlohmann::json>> put_targets(const nlohmann::json& list,
+                                                                     const std::string& actor) = 0;
+  // The stored versions of a list (`kind`: "control_points" or "targets"), oldest first, each
+  // {"version", "at", "by", "source", "changes", "<kind>": [...]}. errc::db_unavailable
+  virtual boost::asio::awaitable<result<nlohmann::json>> list_history(std::string kind) = 0;
 
   // Set-ups, oldest first; all stations when `station` is empty. errc::unknown_station
   virtual boost::asio::awaitable<result<std::vector<service::setup_record>>> setups(

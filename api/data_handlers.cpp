@@ -111,7 +111,7 @@ reply get_control_points(request_context& ctx) {
 reply put_control_points(request_context& ctx) {
   auto list = list_body(ctx.body, "control_points");
   if (!list) co_return list.error();
-  auto stored = co_await ctx.service.put_control_points(*list);
+  auto stored = co_await ctx.service.put_control_points(*list, ctx.who.name);
   if (!stored) co_return stored.error();
   co_return json_response({{"control_points", std::move(*stored)}});
 }
@@ -123,9 +123,21 @@ reply get_targets(request_context& ctx) {
 reply put_targets(request_context& ctx) {
   auto list = list_body(ctx.body, "targets");
   if (!list) co_return list.error();
-  auto stored = co_await ctx.service.put_targets(*list);
+  auto stored = co_await ctx.service.put_targets(*list, ctx.who.name);
   if (!stored) co_return stored.error();
   co_return json_response({{"targets", std::move(*stored)}});
+}
+
+reply control_point_history(request_context& ctx) {
+  auto versions = co_await ctx.service.list_history("control_points");
+  if (!versions) co_return versions.error();
+  co_return json_response({{"versions", std::move(*versions)}});
+}
+
+reply target_history(request_context& ctx) {
+  auto versions = co_await ctx.service.list_history("targets");
+  if (!versions) co_return versions.error();
+  co_return json_response({{"versions", std::move(*versions)}});
 }
 
 reply setups(request_context& ctx) {

@@ -18,6 +18,8 @@ reply get_control_points(request_context& ctx);
 reply put_control_points(request_context& ctx);
 reply get_targets(request_context& ctx);
 reply put_targets(request_context& ctx);
+reply control_point_history(request_context& ctx);
+reply target_history(request_context& ctx);
 reply setups(request_context& ctx);
 reply tracks(request_context& ctx);
 reply analysis(request_context& ctx);

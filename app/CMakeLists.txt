@@ -9,6 +9,7 @@ add_library(gyrorts_app STATIC
   cli/serve_command.cpp
   cli/version_command.cpp
   service_backend.cpp
+  site_start.cpp
 )
 gyrorts_layer_headers(gyrorts_app app)
 target_link_libraries(gyrorts_app

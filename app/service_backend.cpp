@@ -4,6 +4,9 @@
 #include "geo/crs.hpp"
 #include "service/analysis/track_analysis.hpp"
 #include "service/config/config.hpp"
+#include "service/hub/fix_json.hpp"
+#include "service/records/list_diff.hpp"
+#include "service/records/site_rows_of.hpp"
 
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/use_awaitable.hpp>
@@ -129,21 +132,86 @@ result<std::vector<T>> parse_list(const nlohmann::json& list, Parse parse) {
 
 }  // namespace
 
-asio::awaitable<result<nlohmann::json>> service_backend::put_control_points(
-    const nlohmann::json& list) {
-  auto parsed = parse_list<service::control_point_config>(list, service::parse_control_points);
-  if (!parsed) co_return parsed.error();
-  if (auto replaced = nodes_.replace_control_points(std::move(*parsed)); !replaced)
-    co_return replaced.error();
-  co_return control_points();
+namespace {
+
+// The version a PUT stores: who, what changed from the served list, the whole new list.
+service::store::list_version put_version(const std::string& site, const std::string& kind,
+                                         const std::string& actor, const nlohmann::json& before,
+                                         const nlohmann::json& after) {
+  service::store::list_version v;
+  v.site = site;
+  v.kind = kind;
+  v.by = actor.empty() ? "unnamed token" : actor;
+  v.source = "api";
+  v.changes_json = service::records::to_json(service::records::diff_lists(before, after)).dump();
+  v.list_json = after.dump();
+  return v;
 }
 
-asio::awaitable<result<nlohmann::json>> service_backend::put_targets(const nlohmann::json& list) {
+}  // namespace
+
+asio::awaitable<result<nlohmann::json>> service_backend::put_control_points(
+    const nlohmann::json& list, const std::string& actor) {
+  auto parsed = parse_list<service::control_point_config>(list, service::parse_control_points);
+  if (!parsed) co_return parsed.error();
+  if (auto used = nodes_.check_control_points(*parsed); !used) co_return used.error();
+  if (!store_.store_control_points)
+    co_return failure(errc::db_unavailable,
+                      "no database configured: an edit of the control points would not last");
+  // Stored first (one transaction), then served; a failure leaves both as they were.
+  auto call = [this, items = std::move(*parsed), actor]() {
+    const std::lock_guard lock(put_mutex_);
+    const auto after = service::records::list_json(items);
+    const auto stored = store_.store_control_points(
+        put_version(nodes_.config().site.id, "control_points", actor,
+                    service::records::list_json(nodes_.items()->control_points), after),
+        service::records::control_point_rows(items));
+    if (auto replaced = nodes_.replace_control_points(items, stored.version); !replaced)
+      throw std::logic_error(replaced.error().message);
+    return after;
+  };
+  co_return co_await blocking<nlohmann::json>(std::move(call));
+}
+
+asio::awaitable<result<nlohmann::json>> service_backend::put_targets(const nlohmann::json& list,
+                                                                     const std::string& actor) {
   auto parsed = parse_list<service::target_config>(list, service::parse_targets);
   if (!parsed) co_return parsed.error();
-  if (auto replaced = nodes_.replace_targets(std::move(*parsed)); !replaced)
-    co_return replaced.error();
-  co_return targets();
+  if (auto used = nodes_.check_targets(*parsed); !used) co_return used.error();
+  if (!store_.store_targets)
+    co_return failure(errc::db_unavailable,
+                      "no database configured: an edit of the targets would not last");
+  auto call = [this, items = std::move(*parsed), actor]() {
+    const std::lock_guard lock(put_mutex_);
+    const auto after = service::records::list_json(items);
+    const auto stored = store_.store_targets(
+        put_version(nodes_.config().site.id, "targets", actor,
+                    service::records::list_json(nodes_.items()->targets), after),
+        service::records::target_rows(items));
+    if (auto replaced = nodes_.replace_targets(items, stored.version); !replaced)
+      throw std::logic_error(replaced.error().message);
+    return after;
+  };
+  co_return co_await blocking<nlohmann::json>(std::move(call));
+}
+
+asio::awaitable<result<nlohmann::json>> service_backend::list_history(std::string kind) {
+  if (!store_.list_versions) co_return failure(errc::db_unavailable, "no database configured");
+  auto call = [this, kind] {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& v : store_.list_versions(kind)) {
+      auto list = nlohmann::json::parse(v.list_json, nullptr, false);
+      auto changes = nlohmann::json::parse(v.changes_json, nullptr, false);
+      out.push_back({{"version", v.version},
+                     {"at", service::format_utc(v.at)},
+                     {"by", v.by},
+                     {"source", v.source},
+                     {"changes", changes.is_discarded() ? nlohmann::json::object() : changes},
+                     {kind, list.is_discarded() ? nlohmann::json::array() : list}});
+    }
+    return out;
+  };
+  co_return co_await blocking<nlohmann::json>(std::move(call));
 }
 
 asio::awaitable<result<std::vector<service::setup_record>>> service_backend::setups(

@@ -5,8 +5,10 @@
 #include "service/hub/fix_hub.hpp"
 #include "service/mqtt/mqtt_stats.hpp"
 #include "service/station/node_manager.hpp"
+#include "service/store/site_versions.hpp"
 
 #include <functional>
+#include <mutex>
 
 namespace gyrorts::app {
 
@@ -24,6 +26,15 @@ struct store_queries {
   std::function<std::vector<service::setup_record>(const std::optional<std::string>& station)>
       setups;
   std::function<std::string()> metrics;
+  // The site's lists: a PUT's new version with the table's rows, in one transaction (returns the
+  // stored version); every version of a kind, oldest first. Empty: no database, PUTs refused.
+  std::function<service::store::list_version(const service::store::list_version&,
+                                             const std::vector<service::store::control_point_row>&)>
+      store_control_points;
+  std::function<service::store::list_version(const service::store::list_version&,
+                                             const std::vector<service::store::target_row>&)>
+      store_targets;
+  std::function<std::vector<service::store::list_version>(const std::string& kind)> list_versions;
   // Not the store's, but asked for beside it: the MQTT output's figures; empty: no MQTT.
   std::function<service::mqtt::mqtt_stats()> mqtt;
 };
@@ -43,9 +54,10 @@ class service_backend final : public api::backend {
   nlohmann::json control_points() override;
   nlohmann::json targets() override;
   boost::asio::awaitable<service::result<nlohmann::json>> put_control_points(
-      const nlohmann::json& list) override;
+      const nlohmann::json& list, const std::string& actor) override;
   boost::asio::awaitable<service::result<nlohmann::json>> put_targets(
-      const nlohmann::json& list) override;
+      const nlohmann::json& list, const std::string& actor) override;
+  boost::asio::awaitable<service::result<nlohmann::json>> list_history(std::string kind) override;
   boost::asio::awaitable<service::result<std::vector<service::setup_record>>> setups(
       std::optional<std::string> station) override;
   boost::asio::awaitable<service::result<std::vector<service::fix>>> tracks(
@@ -71,6 +83,8 @@ class service_backend final : public api::backend {
   store_queries store_;
   std::string crs_;
   std::optional<service::site_model> site_;  // the grid and geoid separation (set in the ctor)
+  // One PUT at a time stores and replaces, so the served list is always the newest stored one.
+  std::mutex put_mutex_;
 };
 
 }  // namespace gyrorts::app

@@ -2,6 +2,7 @@
 #include "api/server.hpp"
 #include "app/cli/command.hpp"
 #include "app/service_backend.hpp"
+#include "app/site_start.hpp"
 #include "drivers/cli/options.hpp"
 #include "drivers/spawn_log.hpp"
 #include "geo/crs.hpp"
@@ -52,6 +53,8 @@ constexpr const char* usage_text =
     "  --instrument STATION=serial:DEVICE[@BAUD]\n"
     "                                   ... or on a serial line (the file's parity)\n"
     "  --migrations DIR           the migrations (default: found next to the executable)\n"
+    "  --site-from-config         serve the file's control points and targets, stored as a new\n"
+    "                             version, where a stored edit differs (default: the stored edit)\n"
     "  --threads N                I/O threads, 1..64 (default 2)\n"
     "  -h, --help                 this text     --version  the version and git commit\n"
     "  Exit: 0 done, 1 failed (cannot listen, migrations), 2 bad usage or configuration.\n";
@@ -64,12 +67,13 @@ struct serve_options {
   std::vector<std::string> instruments;  // STATION=HOST:PORT
   std::optional<std::filesystem::path> migrations;
   int threads = 2;
-  bool check = false;  // --check: validate the configuration and the flags, then exit
+  bool check = false;             // --check: validate the configuration and the flags, then exit
+  bool site_from_config = false;  // the file's lists win over stored edits
   bool help = false;
 };
 
 serve_options parse_args(std::span<char* const> args) {
-  static constexpr std::array<cli::option, 8> known{{
+  static constexpr std::array<cli::option, 9> known{{
       {"--config", "FILE"},
       {"--check", ""},
       {"--listen", "HOST:PORT"},
@@ -78,6 +82,7 @@ serve_options parse_args(std::span<char* const> args) {
       {"--instrument", "STATION=HOST:PORT|serial:DEVICE[@BAUD]", true},
       {"--migrations", "DIR"},
       {"--threads", "N"},
+      {"--site-from-config", ""},
   }};
   serve_options o;
   const auto p = cli::parse(args, known);
@@ -85,6 +90,7 @@ serve_options parse_args(std::span<char* const> args) {
   if (o.help) return o;
   o.config_path = p.get("--config").value_or("");
   o.check = p.has("--check");
+  o.site_from_config = p.has("--site-from-config");
   o.listen = p.get("--listen");
   o.db = p.get("--db");
   o.journal = p.get("--journal");
@@ -295,10 +301,13 @@ int serve_command(std::span<char* const> args) {
   }
 
   const auto grid = geo::crs::of_site(config.site.crs, config.site.lat_deg, config.site.lon_deg);
+  app::site_start site_versions;
   if (!config.database.url.empty()) {
+    bool migrated = false;
     try {
       const auto dir = service::store::locate_migrations_dir(options.migrations);
       service::store::apply_migrations(config.database.url, dir);
+      migrated = true;
     } catch (const service::store::migration_error& e) {
       std::cerr << "gyrorts serve: migrations: " << e.what() << "\n";
       return 1;
@@ -306,6 +315,19 @@ int serve_command(std::span<char* const> args) {
       // The database may be away at start: fixes go to the journal until it is back.
       std::cerr << "gyrorts serve: database not reachable at start (" << e.what()
                 << "); journalling until it is\n";
+    }
+    if (migrated) {
+      try {
+        site_versions = app::sync_site(config.database.url, config, options.site_from_config);
+        for (const auto& w : site_versions.warnings)
+          std::cerr << "gyrorts serve: warning: " << w << "\n";
+      } catch (const app::site_start_error& e) {
+        std::cerr << "gyrorts serve: site: " << e.what() << "\n";
+        return 2;
+      } catch (const std::exception& e) {
+        std::cerr << "gyrorts serve: warning: the site could not be written (" << e.what()
+                  << "); serving the file's control points and targets\n";
+      }
     }
   }
 
@@ -385,6 +407,7 @@ int serve_command(std::span<char* const> args) {
         return service::make_geocom_instrument(std::move(strand), s);
       },
       sinks);
+  nodes.set_list_versions(site_versions.control_points_version, site_versions.targets_version);
 
   app::store_queries sq;
   sq.database_up = [&] {
@@ -410,6 +433,19 @@ int serve_command(std::span<char* const> args) {
     };
     sq.setups = [&](const std::optional<std::string>& station) {
       return queries->setups(station);
+    };
+    sq.store_control_points = [url = config.database.url](
+                                  const service::store::list_version& v,
+                                  const std::vector<service::store::control_point_row>& rows) {
+      return service::store::store_list_version(url, v, rows);
+    };
+    sq.store_targets = [url = config.database.url](
+                           const service::store::list_version& v,
+                           const std::vector<service::store::target_row>& rows) {
+      return service::store::store_list_version(url, v, rows);
+    };
+    sq.list_versions = [url = config.database.url, site = config.site.id](const std::string& kind) {
+      return service::store::list_versions(url, site, kind);
     };
   }
   if (mqtt) {

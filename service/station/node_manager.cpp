@@ -17,7 +17,10 @@ node_manager::node_manager(asio::any_io_executor executor, service_config config
       config_(std::move(config)),
       make_instrument_(std::move(make_instrument)),
       sinks_(std::move(sinks)) {
-  items_ = std::make_shared<const catalogue>(catalogue{config_.control_points, config_.targets});
+  auto items = std::make_shared<catalogue>();
+  items->control_points = config_.control_points;
+  items->targets = config_.targets;
+  items_ = std::move(items);
   for (const auto& sc : config_.stations) {
     station_sinks ss{sinks_.on_fix, sinks_.on_event, sinks_.on_setup};
     const std::int64_t next_seq = (sinks_.last_seq ? sinks_.last_seq(sc.id) : 0) + 1;
@@ -76,26 +79,44 @@ result<void> every_used_id_in(const std::vector<station_config>& stations,
 
 }  // namespace
 
-result<void> node_manager::replace_control_points(std::vector<control_point_config> list) {
-  auto used = every_used_id_in(
+result<void> node_manager::check_control_points(
+    const std::vector<control_point_config>& list) const {
+  return every_used_id_in(
       config_.stations, list,
       [](const station_config& s) -> const auto& { return s.control_points; }, "control point");
-  if (!used) return used;
+}
+
+result<void> node_manager::check_targets(const std::vector<target_config>& list) const {
+  return every_used_id_in(
+      config_.stations, list, [](const station_config& s) -> const auto& { return s.targets; },
+      "target");
+}
+
+result<void> node_manager::replace_control_points(std::vector<control_point_config> list,
+                                                  std::int64_t version) {
+  if (auto used = check_control_points(list); !used) return used;
   auto next = std::make_shared<catalogue>(*items());
   next->control_points = std::move(list);
+  next->control_points_version = version;
   replace(std::move(next));
   return {};
 }
 
-result<void> node_manager::replace_targets(std::vector<target_config> list) {
-  auto used = every_used_id_in(
-      config_.stations, list, [](const station_config& s) -> const auto& { return s.targets; },
-      "target");
-  if (!used) return used;
+result<void> node_manager::replace_targets(std::vector<target_config> list, std::int64_t version) {
+  if (auto used = check_targets(list); !used) return used;
   auto next = std::make_shared<catalogue>(*items());
   next->targets = std::move(list);
+  next->targets_version = version;
   replace(std::move(next));
   return {};
+}
+
+void node_manager::set_list_versions(std::int64_t control_points_version,
+                                     std::int64_t targets_version) {
+  auto next = std::make_shared<catalogue>(*items());
+  next->control_points_version = control_points_version;
+  next->targets_version = targets_version;
+  replace(std::move(next));
 }
 
 }  // namespace gyrorts::service

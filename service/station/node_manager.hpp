@@ -50,8 +50,14 @@ class node_manager {
   // Replaces the catalogue's list for every station. Each entry is valid (the caller parsed it);
   // a list without an id that a station uses is refused (errc::invalid_value, naming the id and
   // the station) and changes nothing.
-  result<void> replace_control_points(std::vector<control_point_config> list);
-  result<void> replace_targets(std::vector<target_config> list);
+  result<void> replace_control_points(std::vector<control_point_config> list,
+                                      std::int64_t version = 0);
+  result<void> replace_targets(std::vector<target_config> list, std::int64_t version = 0);
+  // The same refusal without replacing anything.
+  result<void> check_control_points(const std::vector<control_point_config>& list) const;
+  result<void> check_targets(const std::vector<target_config>& list) const;
+  // The stored versions the configured lists are (at start, before the first set-up).
+  void set_list_versions(std::int64_t control_points_version, std::int64_t targets_version);
 
  private:
   void replace(std::shared_ptr<const catalogue> next);

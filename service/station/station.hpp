@@ -43,6 +43,9 @@ struct station_sinks {
 struct catalogue {
   std::vector<control_point_config> control_points;
   std::vector<target_config> targets;
+  // The stored versions of the two lists (site_list_versions); 0: not known (no database).
+  std::int64_t control_points_version = 0;
+  std::int64_t targets_version = 0;
   const control_point_config* control_point(std::string_view id) const;
   const target_config* target(std::string_view id) const;
 };

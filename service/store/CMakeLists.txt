@@ -9,4 +9,5 @@ target_sources(gyrorts_service PRIVATE
   queries.cpp
   seq_ceiling.cpp
   site.cpp
+  site_versions.cpp
 )

@@ -2,6 +2,8 @@
 // targets, gyro calibrations), written from the config at start and by the API.
 #pragma once
 
+#include <pqxx/pqxx>
+
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -56,17 +58,33 @@ struct gyro_calibration_row {
   std::string notes;
 };
 
+struct site_row {
+  std::string id = "site";
+  std::string crs;
+  double lat_deg = 0.0, lon_deg = 0.0, mean_height = 0.0, geoid_separation = 0.0;
+};
+
 struct site_rows {
+  site_row site;  // its id keys every row of the four tables below
   std::vector<instrument_row> instruments;
   std::vector<station_row> stations;
   std::vector<control_point_row> control_points;
   std::vector<target_row> targets;
 };
 
-// Upserts every row in one transaction. With `replace`, rows of those four tables that are not
-// in `site` are deleted (the config is the whole truth). Throws db_unavailable or pqxx errors.
+// Upserts the site and every row in one transaction. With `replace`, rows of that site in those
+// four tables that are not in `site` are deleted (the lists are the whole truth); other sites'
+// rows stay. Throws db_unavailable or pqxx errors.
 void save_site(const std::string& db_url, const site_rows& site, bool replace);
-site_rows load_site(const std::string& db_url);
+// The same inside the caller's transaction.
+void save_site(pqxx::work& tx, const site_rows& site, bool replace);
+// Replaces the site's control_points / targets rows by `rows` (inside the caller's transaction).
+void replace_control_point_rows(pqxx::work& tx, const std::string& site,
+                                const std::vector<control_point_row>& rows);
+void replace_target_rows(pqxx::work& tx, const std::string& site,
+                         const std::vector<target_row>& rows);
+// The rows of one site (its id; the site row's other fields as stored, defaults when none is).
+site_rows load_site(const std::string& db_url, const std::string& site = "site");
 
 // Stores a calibration and returns its id; lists an instrument's calibrations, oldest first.
 std::int64_t insert_gyro_calibration(const std::string& db_url, const gyro_calibration_row& row);

@@ -262,21 +262,36 @@ result<nlohmann::json> memory_backend::validate_points(const nlohmann::json& lis
 }
 
 boost::asio::awaitable<result<nlohmann::json>> memory_backend::put_control_points(
-    const nlohmann::json& list) {
+    const nlohmann::json& list, const std::string& actor) {
   auto valid = validate_points(list, true);
   if (!valid) co_return valid.error();
   const std::lock_guard lock(mutex_);
+  if (!database_up_) co_return failure{errc::db_unavailable, "the database is down"};
   control_points_ = list;
+  auto& v = versions_["control_points"];
+  if (v.is_null()) v = nlohmann::json::array();
+  v.push_back({{"version", v.size() + 1}, {"by", actor}, {"control_points", list}});
   co_return control_points_;
 }
 
 boost::asio::awaitable<result<nlohmann::json>> memory_backend::put_targets(
-    const nlohmann::json& list) {
+    const nlohmann::json& list, const std::string& actor) {
   auto valid = validate_points(list, false);
   if (!valid) co_return valid.error();
   const std::lock_guard lock(mutex_);
+  if (!database_up_) co_return failure{errc::db_unavailable, "the database is down"};
   targets_ = list;
+  auto& v = versions_["targets"];
+  if (v.is_null()) v = nlohmann::json::array();
+  v.push_back({{"version", v.size() + 1}, {"by", actor}, {"targets", list}});
   co_return targets_;
+}
+
+boost::asio::awaitable<result<nlohmann::json>> memory_backend::list_history(std::string kind) {
+  const std::lock_guard lock(mutex_);
+  if (!database_up_) co_return failure{errc::db_unavailable, "the database is down"};
+  const auto it = versions_.find(kind);
+  co_return it == versions_.end() ? nlohmann::json::array() : it->second;
 }
 
 boost::asio::awaitable<result<std::vector<service::setup_record>>> memory_backend::setups(

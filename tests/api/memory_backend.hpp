@@ -41,8 +41,11 @@ class memory_backend : public backend {
   nlohmann::json control_points() override;
   nlohmann::json targets() override;
   boost::asio::awaitable<result<nlohmann::json>> put_control_points(
-      const nlohmann::json& list) override;
-  boost::asio::awaitable<result<nlohmann::json>> put_targets(const nlohmann::json& list) override;
+      const nlohmann::json& list, const std::string& actor) override;
+  boost::asio::awaitable<result<nlohmann::json>> put_targets(const nlohmann::json& list,
+                                                             const std::string& actor) override;
+  // Each accepted PUT is a version {"version", "by", "<kind>"} (no times: a test double).
+  boost::asio::awaitable<result<nlohmann::json>> list_history(std::string kind) override;
   boost::asio::awaitable<result<std::vector<service::setup_record>>> setups(
       std::optional<std::string> station) override;
   boost::asio::awaitable<result<std::vector<service::fix>>> tracks(
@@ -74,6 +77,7 @@ class memory_backend : public backend {
   std::map<std::string, station_data, std::less<>> stations_;
   nlohmann::json control_points_;
   nlohmann::json targets_;
+  std::map<std::string, nlohmann::json, std::less<>> versions_;  // kind -> array
   std::vector<service::fix> database_;
   std::vector<service::setup_record> setups_;
   command_request last_command_;

@@ -43,3 +43,4 @@ target_compile_definitions(e2e_clock_tests PRIVATE
   GYRORTS_E2E_TIMERFD_SHIM="$<TARGET_FILE:e2e_timerfd_passthrough>")
 add_dependencies(e2e_clock_tests e2e_timerfd_passthrough)
 e2e_add_test(e2e_outage_tests TIMEOUT 420 SOURCES outage_test.cpp)
+e2e_add_test(e2e_site_tests TIMEOUT 300 SOURCES site_test.cpp)

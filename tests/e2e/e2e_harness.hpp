@@ -103,7 +103,8 @@ struct station_spec {
 
 // The service config for the demo face: `stations` (each a copy of the demo's face-1 on its own
 // simulator), one target `target_id`, tracking at `rate_hz`, listening on 127.0.0.1:0, the journal
-// in `dir`, and the e2e tokens. `api` and `database` are merged into those sections.
+// in `dir`, the e2e tokens and a site id of its own. `api`, `database` and `site` are merged into
+// those sections.
 inline json demo_config(const scratch_dir& dir, const std::vector<station_spec>& stations,
                         const std::string& target_id, double rate_hz, const json& api = {},
                         const json& database = {}, const json& site = {}) {
@@ -116,6 +117,9 @@ inline json demo_config(const scratch_dir& dir, const std::vector<station_spec>&
       json::array({{{"token", operator_token}, {"role", "operator"}, {"name", "e2e operator"}},
                    {{"token", viewer_token}, {"role", "viewer"}, {"name", "e2e viewer"}}});
   if (api.is_object()) doc["api"].update(api);
+  // A site of its own: the tests share one database, where a site's control points and targets
+  // last across starts (a stored edit wins over the file).
+  doc["site"]["id"] = unique_id("site");
   if (site.is_object()) doc["site"].update(site);
   doc["targets"][0]["id"] = target_id;
   const auto face = doc["stations"][0];
