@@ -23,6 +23,11 @@ struct setup_record {
   std::string residuals_json;           // per control point residuals, JSON array text
   double sigma0 = 0.0;                  // a-posteriori sigma of unit weight (1 for a backsight)
   std::string quality;  // "ok", or the name of the suspect control point test failed
+  // What the set-up used: the stored version of the control point list (0: not known, no
+  // database) and the gyro calibration whose constant it took (0: the configured
+  // gyro_constant_arcsec).
+  std::int64_t control_points_version = 0;
+  std::int64_t gyro_calibration = 0;
 };
 
 }  // namespace gyrorts::service

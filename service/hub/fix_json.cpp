@@ -207,6 +207,14 @@ nlohmann::json setup_to_json(const setup_record& setup) {
       {"residuals", std::move(residuals)},
       {"sigma0", setup.sigma0},
       {"quality", setup.quality},
+      // What it used: the control point list's stored version (null: not known) and the gyro
+      // calibration (null: the configured gyro_constant_arcsec).
+      {"control_points_version", setup.control_points_version > 0
+                                     ? nlohmann::json(setup.control_points_version)
+                                     : nlohmann::json(nullptr)},
+      {"gyro_calibration", setup.gyro_calibration > 0 ? nlohmann::json(setup.gyro_calibration)
+                                                      : nlohmann::json(nullptr)},
+      {"gyro_constant_source", setup.gyro_calibration > 0 ? "calibration" : "config"},
   };
 }
 

@@ -439,6 +439,8 @@ void station::finish_setup(const geo::station_setup& setup, std::string method,
   record.omega = setup.omega;
   record.convergence = site_.convergence;
   record.gyro_constant = geo::arcsec_to_rad(config_.gyro_constant_arcsec);
+  record.control_points_version = items()->control_points_version;
+  record.gyro_calibration = 0;  // the configured constant
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c)
       record.covariance[static_cast<std::size_t>(r * 4 + c)] = setup.covariance(r, c);

@@ -264,9 +264,11 @@ db_sink::db_sink(pqxx::connection& c, int srid) : c_(c) {
                  ", $3, $4, $5, $6, $7) ON CONFLICT DO NOTHING");
   c_.prepare("gyrorts_insert_setup",
              "INSERT INTO setups (station, id, t, northing, easting, height, omega, convergence,"
-             " gyro_constant, covariance, method, residuals, sigma0, quality) VALUES ($1, $2, " +
+             " gyro_constant, covariance, method, residuals, sigma0, quality,"
+             " control_points_version, gyro_calibration) VALUES ($1, $2, " +
                  micros_to_timestamptz("$3::bigint") +
-                 ", $4, $5, $6, $7, $8, $9, $10::float8[], $11, $12::jsonb, $13, $14)"
+                 ", $4, $5, $6, $7, $8, $9, $10::float8[], $11, $12::jsonb, $13, $14,"
+                 " NULLIF($15::bigint, 0), NULLIF($16::bigint, 0))"
                  " ON CONFLICT (station, id) DO NOTHING");
 }
 
@@ -328,7 +330,7 @@ batch_result db_sink::write(std::span<const service::fix> fixes,
         format_double(s.northing), format_double(s.easting), format_double(s.height),
         format_double(s.omega), format_double(s.convergence), format_double(s.gyro_constant),
         format_double_array(s.covariance), valid_utf8(s.method), residuals, format_double(s.sigma0),
-        valid_utf8(s.quality));
+        valid_utf8(s.quality), s.control_points_version, s.gyro_calibration);
     out.setups_inserted += static_cast<std::uint64_t>(r.affected_rows());
   }
   tx.commit();

@@ -180,6 +180,11 @@ std::optional<journal_entry> decode_setup(reader& r) {
   s.residuals_json = r.str();
   s.sigma0 = r.f64();
   s.quality = r.str();
+  // Records journalled before these two fields existed end here.
+  if (!r.at_end()) {
+    s.control_points_version = r.i64();
+    s.gyro_calibration = r.i64();
+  }
   if (!r.ok()) return std::nullopt;
   return journal_entry(std::move(s));
 }
@@ -261,6 +266,8 @@ void encode_record(const service::setup_record& s, std::string& out) {
     put_str(out, s.residuals_json);
     put_f64(out, s.sigma0);
     put_str(out, s.quality);
+    put_i64(out, s.control_points_version);
+    put_i64(out, s.gyro_calibration);
   });
 }
 

@@ -192,7 +192,8 @@ std::vector<service::setup_record> query_client::setups(const std::optional<std:
   std::string sql =
       "SELECT station, id, " + timestamptz_to_micros("t") +
       ", northing, easting, height, omega, convergence, gyro_constant,"
-      " array_to_string(covariance, ','), method, residuals::text, sigma0, quality FROM setups";
+      " array_to_string(covariance, ','), method, residuals::text, sigma0, quality,"
+      " coalesce(control_points_version, 0), coalesce(gyro_calibration, 0) FROM setups";
   if (station) {
     params.push_back(*station);
     sql += " WHERE station = $1";
@@ -216,6 +217,8 @@ std::vector<service::setup_record> query_client::setups(const std::optional<std:
       s.residuals_json = r[11].as<std::string>();
       s.sigma0 = num(r[12]);
       s.quality = r[13].as<std::string>();
+      s.control_points_version = r[14].as<std::int64_t>();
+      s.gyro_calibration = r[15].as<std::int64_t>();
       out.push_back(std::move(s));
     }
     return out;

@@ -36,6 +36,23 @@ reply put_control_points(std::uint16_t port, const json& list) {
                    json{{"control_points", list}}.dump());
 }
 
+// Waits for a set-up of the station that used control point list `version` and the configured
+// gyro constant.
+bool setup_used(single_site& site, std::int64_t version) {
+  return eventually(
+      [&] {
+        const auto doc =
+            http_get(site.serve->port, "/api/v1/setups?station=" + site.station, viewer_token)
+                .doc();
+        for (const auto& s : doc["setups"])
+          if (s["control_points_version"] == version && s["gyro_calibration"].is_null() &&
+              s["gyro_constant_source"] == "config")
+            return true;
+        return false;
+      },
+      seconds(120), std::chrono::milliseconds(250));
+}
+
 TEST(E2ESiteKill, TheSiteTablesHoldTheConfigAndAPutSurvivesASigkillRightAfterIts200) {
   site_options o;
   const auto site_id = unique_id("site");
@@ -68,6 +85,9 @@ TEST(E2ESiteKill, TheSiteTablesHoldTheConfigAndAPutSurvivesASigkillRightAfterIts
   EXPECT_EQ(targets[0][0], site.target);
   EXPECT_EQ(rows(url, "SELECT sites.id FROM sites WHERE id = $1", site_id).size(), 1u);
 
+  // The first set-up used version 1 (the file's list) and the configured gyro constant.
+  EXPECT_TRUE(setup_used(site, 1)) << "no set-up with control point version 1";
+
   // Edit, then SIGKILL as soon as the 200 is read.
   auto list = control_points(site.serve->port);
   ASSERT_EQ(list.size(), 1u);
@@ -96,6 +116,8 @@ TEST(E2ESiteKill, TheSiteTablesHoldTheConfigAndAPutSurvivesASigkillRightAfterIts
   EXPECT_EQ(
       std::stod(rows(url, "SELECT northing FROM control_points WHERE site = $1", site_id)[0][0]),
       edited);
+  // The restarted station set up again, on the edited list.
+  EXPECT_TRUE(setup_used(site, 2)) << "no set-up with control point version 2";
   EXPECT_EQ(site.serve->stop(), 0);
 }
 

@@ -145,7 +145,11 @@ TEST_F(Queries, EventsAreTheLatestNewestLast) {
 
 TEST_F(Queries, SetupsByStationOrAll) {
   query_client q(db.url());
-  EXPECT_EQ(q.setups(std::string("st-1")).size(), 3u);
+  const auto first = q.setups(std::string("st-1"));
+  ASSERT_EQ(first.size(), 3u);
+  // Every field, the control point list version and the gyro calibration used included.
+  expect_same_but_residuals(first[0], make_setup("st-1", 1));
+  expect_same_but_residuals(first[1], make_setup("st-1", 2));
   const auto every = q.setups(std::nullopt);
   ASSERT_EQ(every.size(), 4u);
   for (std::size_t i = 1; i < every.size(); ++i) EXPECT_LE(every[i - 1].t, every[i].t);

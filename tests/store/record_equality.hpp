@@ -67,6 +67,8 @@ inline void expect_same_but_residuals(const service::setup_record& a,
   EXPECT_EQ(a.method, b.method);
   EXPECT_EQ(a.sigma0, b.sigma0);
   EXPECT_EQ(a.quality, b.quality);
+  EXPECT_EQ(a.control_points_version, b.control_points_version);
+  EXPECT_EQ(a.gyro_calibration, b.gyro_calibration);
 }
 
 }  // namespace gyrorts::store_test

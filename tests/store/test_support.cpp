@@ -213,6 +213,8 @@ service::setup_record make_setup(const std::string& station, std::int64_t id) {
   s.residuals_json = R"([{"control_point":"K1","dn":0.0012,"de":-0.0003,"dh":0.0001}])";
   s.sigma0 = id % 2 == 0 ? 0.87 : 1.0;
   s.quality = "ok";
+  s.control_points_version = id + 2;
+  s.gyro_calibration = id % 2 == 0 ? 0 : 40 + id;
   return s;
 }
 
