@@ -76,12 +76,21 @@ long long field_reader::integer(std::string_view name, long long fallback, long 
   return i;
 }
 
+// A NUL character has no place in any name, path or text of a configuration, and PostgreSQL can
+// store it neither in text nor in jsonb.
+void field_reader::refuse_nul(std::string_view name, const std::string& text) const {
+  if (text.find('\0') != std::string::npos)
+    throw field_error(key_of(name), "must not contain a NUL character (\\u0000)");
+}
+
 std::string field_reader::string(std::string_view name, std::string fallback) const {
   seen_.insert(std::string(name));
   if (!has(name)) return fallback;
   const auto& value = member(name);
   if (!value.is_string()) throw field_error(key_of(name), "must be a string");
-  return value.get<std::string>();
+  auto text = value.get<std::string>();
+  refuse_nul(name, text);
+  return text;
 }
 
 std::string field_reader::required_string(std::string_view name) const {
@@ -89,6 +98,7 @@ std::string field_reader::required_string(std::string_view name) const {
   if (!value.is_string()) throw field_error(key_of(name), "must be a string");
   auto text = value.get<std::string>();
   if (text.empty()) throw field_error(key_of(name), "must not be empty");
+  refuse_nul(name, text);
   return text;
 }
 

@@ -43,6 +43,8 @@ class field_reader {
   void finish() const;
 
  private:
+  void refuse_nul(std::string_view name, const std::string& text) const;
+
   const nlohmann::json& json_;
   std::string key_;
   mutable std::set<std::string, std::less<>> seen_;

@@ -141,6 +141,20 @@ TEST(Config, BadValuesNameTheirKey) {
   EXPECT_EQ(error_key(doc), "/stations");
 }
 
+// A NUL character (which PostgreSQL can store neither in text nor in jsonb) is refused in any
+// string, naming its key: a control point's id, a target's name, a station's id.
+TEST(Config, ANulCharacterInAStringIsRefusedNamingItsKey) {
+  auto doc = minimal();
+  doc["control_points"][0]["id"] = std::string("BS\0001", 4);
+  EXPECT_EQ(error_key(doc), "/control_points/0/id");
+  doc = minimal();
+  doc["stations"][0]["id"] = std::string("face\0", 5);
+  EXPECT_EQ(error_key(doc), "/stations/0/id");
+  doc = minimal();
+  doc["site"]["crs"] = std::string("EPSG:4548\0", 10);
+  EXPECT_EQ(error_key(doc), "/site/crs");
+}
+
 TEST(Config, ShippedConfigsLoad) {
   for (const char* name : {"demo-face.json", "paper-2023.json"}) {
     const std::string path = std::string(GYRORTS_SOURCE_DIR) + "/config/" + name;
