@@ -3,6 +3,7 @@
 // ($GYRORTS_PG_SCRIPT start|stop|remove DIR: scripts/pg, or docker/pg-container against
 // containers), so the other tests go on beside it.
 #include "tests/e2e/e2e_harness.hpp"
+#include "tests/e2e/own_cluster.hpp"
 
 #include <cstdio>
 
@@ -10,37 +11,6 @@ namespace gyrorts::e2e {
 namespace {
 
 using std::chrono::seconds;
-
-std::string pg(const std::string& verb, const std::string& dir) {
-  const auto script = env("GYRORTS_PG_SCRIPT");
-  if (script.empty()) throw std::runtime_error("GYRORTS_PG_SCRIPT must be set (scripts/test)");
-  const auto command = "bash '" + script + "' " + verb + " '" + dir + "' 2>/dev/null";
-  FILE* p = popen(command.c_str(), "r");
-  if (!p) throw std::runtime_error("cannot run " + command);
-  std::string out;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, p)) out += buffer;
-  if (pclose(p) != 0) throw std::runtime_error(command + " failed");
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
-// The test's own cluster, in a folder beside the shared one; removed at the end, also when an
-// assertion failed.
-struct own_cluster {
-  std::string dir = env("GYRORTS_PG_DIR") + "-outage-" + std::to_string(getpid());
-  std::string url = pg("start", dir);
-  own_cluster() = default;
-  own_cluster(const own_cluster&) = delete;
-  own_cluster& operator=(const own_cluster&) = delete;
-  ~own_cluster() {
-    try {
-      pg("remove", dir);
-    } catch (const std::exception& e) {
-      std::printf("could not remove the test's PostgreSQL cluster: %s\n", e.what());
-    }
-  }
-};
 
 TEST(E2EFaultOutage, PostgresDownThirtySecondsAt20HzEverySeqOnce) {
   const auto outage = seconds(fault_long() ? 120 : 30);
@@ -60,7 +30,7 @@ TEST(E2EFaultOutage, PostgresDownThirtySecondsAt20HzEverySeqOnce) {
   o.serve_env = {
       {"LSAN_OPTIONS", (lsan.empty() ? "" : lsan + ":") + "suppressions=" + suppressions.string()}};
   ASSERT_FALSE(env("GYRORTS_PG_DIR").empty()) << "GYRORTS_PG_DIR must be set (scripts/test)";
-  own_cluster cluster;
+  own_cluster cluster("outage");
   o.url = cluster.url;
   single_site site(o);
   const auto port = site.serve->port;

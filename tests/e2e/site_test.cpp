@@ -3,6 +3,7 @@
 // PostgreSQL is down is refused with 503 and changes nothing. Each test has a site id of its own
 // (the tests share one database). Named *Kill*: the service must be a direct child.
 #include "tests/e2e/e2e_harness.hpp"
+#include "tests/e2e/own_cluster.hpp"
 
 #include <pqxx/pqxx>
 
@@ -121,36 +122,6 @@ TEST(E2ESiteKill, TheSiteTablesHoldTheConfigAndAPutSurvivesASigkillRightAfterIts
   EXPECT_EQ(site.serve->stop(), 0);
 }
 
-std::string pg(const std::string& verb, const std::string& dir) {
-  const auto script = env("GYRORTS_PG_SCRIPT");
-  if (script.empty()) throw std::runtime_error("GYRORTS_PG_SCRIPT must be set (scripts/test)");
-  const auto command = "bash '" + script + "' " + verb + " '" + dir + "' 2>/dev/null";
-  FILE* p = popen(command.c_str(), "r");
-  if (!p) throw std::runtime_error("cannot run " + command);
-  std::string out;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, p)) out += buffer;
-  if (pclose(p) != 0) throw std::runtime_error(command + " failed");
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
-// The test's own cluster (stopped while the service runs); removed at the end.
-struct own_cluster {
-  std::string dir = env("GYRORTS_PG_DIR") + "-site-" + std::to_string(getpid());
-  std::string url = pg("start", dir);
-  own_cluster() = default;
-  own_cluster(const own_cluster&) = delete;
-  own_cluster& operator=(const own_cluster&) = delete;
-  ~own_cluster() {
-    try {
-      pg("remove", dir);
-    } catch (const std::exception& e) {
-      std::printf("could not remove the test's PostgreSQL cluster: %s\n", e.what());
-    }
-  }
-};
-
 TEST(E2ESite, APutWhilePostgresIsDownIs503AndChangesNothing) {
   ASSERT_FALSE(env("GYRORTS_PG_DIR").empty()) << "GYRORTS_PG_DIR must be set (scripts/test)";
   // LeakSanitizer: the known libpqxx 6.4 leak of a statement whose server died (docs/storage.md,
@@ -159,7 +130,7 @@ TEST(E2ESite, APutWhilePostgresIsDownIs503AndChangesNothing) {
   const auto suppressions = files / "lsan.supp";
   std::ofstream(suppressions) << "leak:PQmakeEmptyPGresult\nleak:libpq.so.5\n";
   const auto lsan = env("LSAN_OPTIONS");
-  own_cluster cluster;
+  own_cluster cluster("site");
   site_options o;
   o.url = cluster.url;
   o.site = {{"id", unique_id("site")}};
