@@ -9,6 +9,7 @@ configure_file(openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_docum
 add_library(gyrorts_api STATIC
   analysis_handlers.cpp
   auth.cpp
+  calibration_handlers.cpp
   data_handlers.cpp
   error_mapping.cpp
   http_connection.cpp

@@ -41,6 +41,8 @@ struct station_view {
   // The optional functions in use (configured, or found at connect); empty while never connected.
   std::optional<drivers::capabilities> capabilities;
   std::string attention;  // what only a person can give the station now, or empty
+  // While calibrating_gyro: {"runs", "done", "by", "started"}; null otherwise.
+  nlohmann::json calibration;
 };
 
 struct health_view {
@@ -140,6 +142,28 @@ class backend {
 
   // The MQTT output's figures for /metrics; nothing when the service has no MQTT output.
   virtual std::optional<service::mqtt::mqtt_stats> mqtt_stats() { return std::nullopt; }
+
+  // Gyro calibrations of a station (docs/method.md). Start one of `runs` north seeks: the state
+  // after it (errc::unknown_station, errc::invalid_in_state naming why, errc::invalid_value,
+  // errc::db_unavailable). List them, oldest first, as JSON objects. Accept one by its id: it
+  // becomes its instrument's constant (errc::unknown_id, errc::invalid_in_state when already
+  // accepted or failing the outlier test, errc::db_unavailable). Without an implementation:
+  // db_unavailable.
+  virtual boost::asio::awaitable<result<std::string>> start_gyro_calibration(
+      const std::string& station, int runs, const std::string& role, const std::string& actor) {
+    (void)station, (void)runs, (void)role, (void)actor;
+    co_return service::failure(service::errc::db_unavailable, "no gyro calibrations here");
+  }
+  virtual boost::asio::awaitable<result<nlohmann::json>> gyro_calibrations(
+      const std::string& station) {
+    (void)station;
+    co_return service::failure(service::errc::db_unavailable, "no gyro calibrations here");
+  }
+  virtual boost::asio::awaitable<result<nlohmann::json>> accept_gyro_calibration(
+      const std::string& station, std::int64_t id, const std::string& actor) {
+    (void)station, (void)id, (void)actor;
+    co_return service::failure(service::errc::db_unavailable, "no gyro calibrations here");
+  }
 };
 
 }  // namespace gyrorts::api

@@ -23,6 +23,10 @@ reply target_history(request_context& ctx);
 reply setups(request_context& ctx);
 reply tracks(request_context& ctx);
 reply analysis(request_context& ctx);
+// calibration_handlers.cpp
+reply start_gyro_calibration(request_context& ctx);
+reply list_gyro_calibrations(request_context& ctx);
+reply accept_gyro_calibration(request_context& ctx);
 
 // The JSON form of a station as GET /stations/{id} answers it.
 nlohmann::json station_to_json(const station_view& view);

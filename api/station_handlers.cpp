@@ -88,6 +88,7 @@ nlohmann::json station_to_json(const station_view& view) {
        view.capabilities ? capabilities_to_json(*view.capabilities) : nlohmann::json(nullptr)},
       {"attention",
        view.attention.empty() ? nlohmann::json(nullptr) : nlohmann::json(view.attention)},
+      {"calibration", view.calibration.is_null() ? nlohmann::json(nullptr) : view.calibration},
   };
 }
 

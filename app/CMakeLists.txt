@@ -4,10 +4,12 @@ add_library(gyrorts_app STATIC
   cli/commands.cpp
   cli/geo_command.cpp
   cli/geocom_command.cpp
+  cli/gyro_calibrations_command.cpp
   cli/migrate_command.cpp
   cli/report_command.cpp
   cli/serve_command.cpp
   cli/version_command.cpp
+  calibration_store.cpp
   service_backend.cpp
   site_start.cpp
 )

@@ -66,6 +66,11 @@ station_view service_backend::view_of(const service::station& s) const {
   v.instrument = data.instrument;
   v.capabilities = data.capabilities;
   v.attention = data.attention;
+  if (data.calibration)
+    v.calibration = {{"runs", data.calibration->runs},
+                     {"done", data.calibration->done},
+                     {"by", data.calibration->by},
+                     {"started", service::format_utc(data.calibration->started)}};
   return v;
 }
 
@@ -297,6 +302,62 @@ std::string service_backend::extra_metrics() {
 std::optional<service::mqtt::mqtt_stats> service_backend::mqtt_stats() {
   if (!store_.mqtt) return std::nullopt;
   return store_.mqtt();
+}
+
+asio::awaitable<result<std::string>> service_backend::start_gyro_calibration(
+    const std::string& station, int runs, const std::string& role, const std::string& actor) {
+  const auto s = nodes_.find(station);
+  if (!s) co_return failure(errc::unknown_station, "unknown station \"" + station + "\"");
+  if (!store_.accept_gyro_calibration)
+    co_return failure(errc::db_unavailable,
+                      "no database configured: a gyro calibration would not be stored");
+  if (store_.database_up && !store_.database_up())
+    co_return failure(errc::db_unavailable,
+                      "the database is not reachable: a gyro calibration would not be stored");
+  co_return co_await s->start_gyro_calibration(runs, role, actor);
+}
+
+asio::awaitable<result<nlohmann::json>> service_backend::gyro_calibrations(
+    const std::string& station) {
+  if (!nodes_.find(station))
+    co_return failure(errc::unknown_station, "unknown station \"" + station + "\"");
+  if (!store_.gyro_calibrations) co_return failure(errc::db_unavailable, "no database configured");
+  auto call = [this, station] {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& c : store_.gyro_calibrations(station))
+      out.push_back(service::records::to_json(c));
+    return out;
+  };
+  co_return co_await blocking<nlohmann::json>(std::move(call));
+}
+
+asio::awaitable<result<nlohmann::json>> service_backend::accept_gyro_calibration(
+    const std::string& station, std::int64_t id, const std::string& actor) {
+  if (!nodes_.find(station))
+    co_return failure(errc::unknown_station, "unknown station \"" + station + "\"");
+  if (!store_.accept_gyro_calibration)
+    co_return failure(errc::db_unavailable, "no database configured");
+  using record = service::records::gyro_calibration_record;
+  auto find = [this, id] {
+    return store_.gyro_calibration(id);
+  };
+  const auto found = co_await blocking<std::optional<record>>(std::move(find));
+  if (!found) co_return found.error();
+  if (!*found || (*found)->station != station)
+    co_return failure(errc::unknown_id,
+                      "station " + station + " has no gyro calibration " + std::to_string(id));
+  if (const auto refusal = service::records::acceptance_refusal(**found))
+    co_return failure(errc::invalid_in_state, *refusal);
+  auto accept = [this, id, by = actor.empty() ? std::string("unnamed token") : actor] {
+    return store_.accept_gyro_calibration(id, by);
+  };
+  const auto accepted = co_await blocking<std::optional<record>>(std::move(accept));
+  if (!accepted) co_return accepted.error();
+  // Accepted by another request meanwhile.
+  if (!*accepted)
+    co_return failure(errc::invalid_in_state,
+                      "gyro calibration " + std::to_string(id) + " is already accepted");
+  co_return service::records::to_json(**accepted);
 }
 
 }  // namespace gyrorts::app

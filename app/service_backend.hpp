@@ -4,6 +4,7 @@
 #include "api/backend.hpp"
 #include "service/hub/fix_hub.hpp"
 #include "service/mqtt/mqtt_stats.hpp"
+#include "service/records/gyro_calibration.hpp"
 #include "service/station/node_manager.hpp"
 #include "service/store/site_versions.hpp"
 
@@ -37,6 +38,15 @@ struct store_queries {
   std::function<std::vector<service::store::list_version>(const std::string& kind)> list_versions;
   // Not the store's, but asked for beside it: the MQTT output's figures; empty: no MQTT.
   std::function<service::mqtt::mqtt_stats()> mqtt;
+  // Gyro calibrations (empty: no database): a station's, oldest first; one by id; accepting one
+  // (nothing when it is accepted already), which also makes it its instrument's constant.
+  std::function<std::vector<service::records::gyro_calibration_record>(const std::string& station)>
+      gyro_calibrations;
+  std::function<std::optional<service::records::gyro_calibration_record>(std::int64_t id)>
+      gyro_calibration;
+  std::function<std::optional<service::records::gyro_calibration_record>(std::int64_t id,
+                                                                         const std::string& by)>
+      accept_gyro_calibration;
 };
 
 class service_backend final : public api::backend {
@@ -70,6 +80,13 @@ class service_backend final : public api::backend {
   std::string crs() override;
   std::string extra_metrics() override;
   std::optional<service::mqtt::mqtt_stats> mqtt_stats() override;
+  boost::asio::awaitable<service::result<std::string>> start_gyro_calibration(
+      const std::string& station, int runs, const std::string& role,
+      const std::string& actor) override;
+  boost::asio::awaitable<service::result<nlohmann::json>> gyro_calibrations(
+      const std::string& station) override;
+  boost::asio::awaitable<service::result<nlohmann::json>> accept_gyro_calibration(
+      const std::string& station, std::int64_t id, const std::string& actor) override;
 
  private:
   api::station_view view_of(const service::station& s) const;

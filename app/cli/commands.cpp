@@ -12,6 +12,7 @@ int migrate_command(std::span<char* const> args);
 int serve_command(std::span<char* const> args);
 int geocom_command(std::span<char* const> args);
 int report_command(std::span<char* const> args);
+int gyro_calibrations_command(std::span<char* const> args);
 
 std::span<const command> commands() {
   static const std::array table{
@@ -23,6 +24,8 @@ std::span<const command> commands() {
               geocom_command},
       command{"report", "the paper's Tables 2-4, passes and SVG plots of stored tracks",
               report_command},
+      command{"gyro-calibrations", "list the stored gyro calibrations as JSON (--db URL)",
+              gyro_calibrations_command},
   };
   return table;
 }

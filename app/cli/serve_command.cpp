@@ -1,5 +1,6 @@
 // serve_command.cpp: `gyrorts serve`: config, migrations, store, stations, API, graceful shutdown.
 #include "api/server.hpp"
+#include "app/calibration_store.hpp"
 #include "app/cli/command.hpp"
 #include "app/service_backend.hpp"
 #include "app/site_start.hpp"
@@ -302,6 +303,7 @@ int serve_command(std::span<char* const> args) {
 
   const auto grid = geo::crs::of_site(config.site.crs, config.site.lat_deg, config.site.lon_deg);
   app::site_start site_versions;
+  service::gyro_constants gyro_constants;  // the accepted calibrations, per instrument serial
   if (!config.database.url.empty()) {
     bool migrated = false;
     try {
@@ -327,6 +329,16 @@ int serve_command(std::span<char* const> args) {
       } catch (const std::exception& e) {
         std::cerr << "gyrorts serve: warning: the site could not be written (" << e.what()
                   << "); serving the file's control points and targets\n";
+      }
+      try {
+        const auto n =
+            app::load_accepted_gyro_constants(config.database.url, config.site.id, gyro_constants);
+        if (n > 0)
+          std::clog << "gyrorts serve: " << n
+                    << " instrument(s) use their latest accepted gyro calibration\n";
+      } catch (const std::exception& e) {
+        std::cerr << "gyrorts serve: warning: the accepted gyro calibrations could not be read ("
+                  << e.what() << "); set-ups use gyro_constant_arcsec\n";
       }
     }
   }
@@ -401,6 +413,10 @@ int serve_command(std::span<char* const> args) {
   sinks.last_setup_id = [&](std::string_view station) {
     return writer.max_setup_id(std::string(station));
   };
+  app::store_queries sq;
+  if (!config.database.url.empty())
+    app::wire_gyro_calibrations(sinks, sq, blocking.get_executor(), config.database.url,
+                                config.site.id, gyro_constants);
   service::node_manager nodes(
       stations_ctx.get_executor(), config,
       [](asio::any_io_executor strand, const service::station_config& s) {
@@ -409,7 +425,6 @@ int serve_command(std::span<char* const> args) {
       sinks);
   nodes.set_list_versions(site_versions.control_points_version, site_versions.targets_version);
 
-  app::store_queries sq;
   sq.database_up = [&] {
     return writer.stats().db_up;
   };

@@ -3,4 +3,5 @@ target_sources(gyrorts_service PRIVATE
   list_diff.cpp
   site_rows_of.cpp
   start_rule.cpp
+  gyro_calibration.cpp
 )

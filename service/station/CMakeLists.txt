@@ -8,6 +8,8 @@ target_sources(gyrorts_service PRIVATE
   station.cpp
   station_setup_jobs.cpp
   station_tracking.cpp
+  station_calibration.cpp
+  gyro_constants.cpp
   poll_grid.cpp
   node_manager.cpp
   instrument_factory.cpp

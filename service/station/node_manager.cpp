@@ -22,7 +22,12 @@ node_manager::node_manager(asio::any_io_executor executor, service_config config
   items->targets = config_.targets;
   items_ = std::move(items);
   for (const auto& sc : config_.stations) {
-    station_sinks ss{sinks_.on_fix, sinks_.on_event, sinks_.on_setup};
+    station_sinks ss;
+    ss.on_fix = sinks_.on_fix;
+    ss.on_event = sinks_.on_event;
+    ss.on_setup = sinks_.on_setup;
+    ss.store_calibration = sinks_.store_calibration;
+    ss.accepted_constant = sinks_.accepted_constant;
     const std::int64_t next_seq = (sinks_.last_seq ? sinks_.last_seq(sc.id) : 0) + 1;
     const std::int64_t next_setup = (sinks_.last_setup_id ? sinks_.last_setup_id(sc.id) : 0) + 1;
     auto strand = asio::make_strand(executor_);

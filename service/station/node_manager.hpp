@@ -30,6 +30,10 @@ struct result_sinks {
   // never repeat across restarts.
   std::function<std::int64_t(std::string_view station)> last_seq;
   std::function<std::int64_t(std::string_view station)> last_setup_id;
+  // Gyro calibrations: stored before they are done, and the accepted constants (see
+  // station_sinks); empty: no calibrations.
+  decltype(station_sinks::store_calibration) store_calibration;
+  decltype(station_sinks::accepted_constant) accepted_constant;
 };
 
 class node_manager {

@@ -25,24 +25,44 @@ constexpr std::array<std::string_view, station_state_count> state_names{
     "tracking",
     "target_lost",
     "alert",
+    "calibrating_gyro",
 };
 
 constexpr std::array<std::string_view, station_event_count> event_names{
-    "level",           "orient",        "search_control_point",
-    "accept",          "refuse",        "register",
-    "search_target",   "track",         "stop",
-    "moved",           "reset",         "connected",
-    "link_lost",       "levelled",      "level_failed",
-    "oriented",        "orient_failed", "found",
-    "not_found",       "registered",    "sight_registered",
-    "register_failed", "lost",          "gave_up",
+    "level",
+    "orient",
+    "search_control_point",
+    "accept",
+    "refuse",
+    "register",
+    "search_target",
+    "track",
+    "stop",
+    "moved",
+    "reset",
+    "calibrate_gyro",
+    "connected",
+    "link_lost",
+    "levelled",
+    "level_failed",
+    "oriented",
+    "orient_failed",
+    "found",
+    "not_found",
+    "registered",
+    "sight_registered",
+    "register_failed",
+    "lost",
+    "gave_up",
+    "calibrated",
+    "calibration_failed",
 };
 
 // The counts end at the last enumerator, and every one has a name (an array initialised with fewer
 // names than its size would pad with empty ones).
-static_assert(static_cast<std::size_t>(s::alert) + 1 == station_state_count,
+static_assert(static_cast<std::size_t>(s::calibrating_gyro) + 1 == station_state_count,
               "station_state_count must follow the last station_state");
-static_assert(static_cast<std::size_t>(e::gave_up) + 1 == station_event_count,
+static_assert(static_cast<std::size_t>(e::calibration_failed) + 1 == station_event_count,
               "station_event_count must follow the last station_event_kind");
 constexpr bool all_named(const auto& names) {
   return std::none_of(names.begin(), names.end(), [](std::string_view n) { return n.empty(); });
@@ -128,6 +148,18 @@ constexpr std::array table{
     transition_row{s::tracking, e::link_lost, s::disconnected},
     transition_row{s::target_lost, e::link_lost, s::disconnected},
     transition_row{s::alert, e::link_lost, s::disconnected},
+    // Gyro calibration on a set-up from control points (docs/method.md): from set_up, tracking or
+    // target_lost; back to set_up when done, failed or stopped (the station then searches the
+    // target it tracked before). An interrupted calibration stores nothing.
+    transition_row{s::set_up, e::calibrate_gyro, s::calibrating_gyro},
+    transition_row{s::tracking, e::calibrate_gyro, s::calibrating_gyro},
+    transition_row{s::target_lost, e::calibrate_gyro, s::calibrating_gyro},
+    transition_row{s::calibrating_gyro, e::calibrated, s::set_up},
+    transition_row{s::calibrating_gyro, e::calibration_failed, s::set_up},
+    transition_row{s::calibrating_gyro, e::stop, s::set_up},
+    transition_row{s::calibrating_gyro, e::moved, s::levelling},
+    transition_row{s::calibrating_gyro, e::reset, s::idle},
+    transition_row{s::calibrating_gyro, e::link_lost, s::disconnected},
 };
 
 }  // namespace
@@ -148,7 +180,7 @@ std::optional<station_state> parse_state(std::string_view name) {
 }
 
 bool is_instruction(station_event_kind event) {
-  return static_cast<std::size_t>(event) <= static_cast<std::size_t>(e::reset);
+  return static_cast<std::size_t>(event) <= static_cast<std::size_t>(e::calibrate_gyro);
 }
 
 std::optional<station_event_kind> parse_instruction(std::string_view name) {

@@ -24,6 +24,7 @@ enum class station_state : std::uint8_t {
   tracking,                   // the tracking-measuring loop
   target_lost,                // automatic re-acquisition failed: retrying with backoff
   alert,                      // repeated failures: needs attention, no tight loop
+  calibrating_gyro,           // north seeks on the set-up from control points: the gyro constant
 };
 
 enum class station_event_kind : std::uint8_t {
@@ -39,6 +40,7 @@ enum class station_event_kind : std::uint8_t {
   stop,
   moved,
   reset,
+  calibrate_gyro,  // POST /stations/{id}/gyro_calibrations (takes a number of runs)
   // Responses of the instrument (or of the station's own computation).
   connected,
   link_lost,
@@ -52,12 +54,14 @@ enum class station_event_kind : std::uint8_t {
   sight_registered,  // one control point stored, more to observe (free station)
   register_failed,
   lost,
-  gave_up,  // re-acquisition or repeated control point failures exhausted: alert
+  gave_up,             // re-acquisition or repeated control point failures exhausted: alert
+  calibrated,          // the calibration's runs are done and it is stored
+  calibration_failed,  // a north seek failed, or the calibration could not be stored
 };
 
 // The numbers of states and events (state_machine.cpp checks them against the last enumerator).
-inline constexpr std::size_t station_state_count = 14;
-inline constexpr std::size_t station_event_count = 24;
+inline constexpr std::size_t station_state_count = 15;
+inline constexpr std::size_t station_event_count = 27;
 
 std::string_view to_string(station_state state);
 std::string_view to_string(station_event_kind event);

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <utility>
 
 namespace gyrorts::service {
 
@@ -122,6 +123,7 @@ void station::update_view() {
   view_.automatic = automatic_;
   view_.target = current_target_id();
   view_.attention = waits_without_target() ? no_target_note : std::string();
+  if (state_ != station_state::calibrating_gyro) view_.calibration.reset();
 }
 
 bool station::waits_without_target() const {
@@ -153,6 +155,11 @@ asio::awaitable<result<std::string>> station::command(std::string name,
   }
   const auto event = parse_instruction(name);
   if (!event) co_return failure(errc::invalid_value, "unknown command \"" + name + "\"");
+  // Where the table takes it, it takes a number of runs, which an instruction does not carry.
+  if (*event == station_event_kind::calibrate_gyro && next_state(state_, *event))
+    co_return failure(errc::invalid_value,
+                      "a gyro calibration takes a number of runs: POST /api/v1/stations/" +
+                          config_.id + "/gyro_calibrations {\"runs\": N}");
   auto applied = apply_instruction(*event, target, role, actor);
   if (!applied) co_return applied.error();
   co_return reply();
@@ -233,6 +240,9 @@ void station::enter(station_state next, std::string reason) {
   if (sinks_.on_event)
     sinks_.on_event({station_event::kind::state_change, config_.id, clock::now(),
                      std::string(to_string(from)), std::string(to_string(next)), reason, ""});
+  if (from == station_state::calibrating_gyro && std::exchange(calibration_open_, false))
+    publish_fault("gyro calibration abandoned after " + std::to_string(calibration_done_) + " of " +
+                  std::to_string(calibration_runs_) + " runs, nothing stored: " + reason);
   on_entered();
 }
 
@@ -298,6 +308,9 @@ void station::on_entered() {
       return;
     case station_state::tracking:
       spawn(track_job(g));
+      return;
+    case station_state::calibrating_gyro:
+      spawn(calibrate_job(g));
       return;
     default:
       // A state that waits for an instruction.

@@ -10,6 +10,7 @@
 #include "service/config/config.hpp"
 #include "service/errors.hpp"
 #include "service/fix.hpp"
+#include "service/records/gyro_calibration.hpp"
 #include "service/setup_record.hpp"
 #include "service/station/state_machine.hpp"
 #include "service/station/validation.hpp"
@@ -37,6 +38,22 @@ struct station_sinks {
   std::function<void(const fix&)> on_fix;
   std::function<void(const station_event&)> on_event;
   std::function<void(const setup_record&)> on_setup;
+  // Gyro calibrations (empty: none can be run): stores a finished one and answers with its id
+  // (the store's blocking work runs elsewhere; the awaitable resumes on the caller's executor).
+  std::function<boost::asio::awaitable<result<records::gyro_calibration_record>>(
+      records::gyro_calibration_record)>
+      store_calibration;
+  // The latest accepted calibration of the instrument with this serial number, if any.
+  std::function<std::optional<records::accepted_gyro_constant>(const std::string& serial)>
+      accepted_constant;
+};
+
+// A gyro calibration while it runs (GET /stations/{id}).
+struct calibration_progress {
+  int runs = 0;  // asked for
+  int done = 0;  // north seeks finished
+  std::string by;
+  clock::time_point started;
 };
 
 // The control points and targets, replaced as a whole when the API changes them.
@@ -75,6 +92,7 @@ struct station_view_data {
   // What the station waits for that only a person can give (empty when nothing), e.g. a target
   // to search when its configuration lists none.
   std::string attention;
+  std::optional<calibration_progress> calibration;  // while calibrating_gyro
 };
 
 class station : public std::enable_shared_from_this<station> {
@@ -96,6 +114,12 @@ class station : public std::enable_shared_from_this<station> {
   boost::asio::awaitable<result<std::string>> command(std::string name,
                                                       std::optional<std::string> target,
                                                       std::string role, std::string actor);
+
+  // Starts a gyro calibration of `runs` north seeks on the current set-up (docs/method.md);
+  // answers with the state after it. errc::invalid_in_state (the state, no gyro, a set-up not
+  // from two control points or more), errc::invalid_value (runs), errc::db_unavailable.
+  boost::asio::awaitable<result<std::string>> start_gyro_calibration(int runs, std::string role,
+                                                                     std::string actor);
 
   void replace_catalogue(std::shared_ptr<const catalogue> items);
   station_view_data view() const;
@@ -142,6 +166,13 @@ class station : public std::enable_shared_from_this<station> {
   void take_next(const std::string& id);
   void finish_setup(const geo::station_setup& setup, std::string method, std::string residuals,
                     double sigma0, std::string quality);
+
+  // Gyro calibration (station_calibration.cpp).
+  awaitable calibrate_job(std::uint64_t generation);
+  result<records::calibration_station> calibration_station_now() const;
+  void resume_after_calibration();
+  // The gyro constant set-ups use now (rad) and the calibration it comes from (0: the config's).
+  std::pair<double, std::int64_t> gyro_constant_in_use() const;
 
   // Measuring jobs (station_tracking.cpp).
   awaitable search_target_job(std::uint64_t generation);
@@ -197,6 +228,21 @@ class station : public std::enable_shared_from_this<station> {
   std::list<boost::asio::cancellation_signal> jobs_;
   boost::asio::steady_timer jobs_done_;
   std::uint64_t instrument_restarts_ = 0;  // instrument_->restarts() when last connected
+
+  // Gyro calibration: the run asked for, where, and the target to search again afterwards; the
+  // instrument's serial (from its identity) and the constant the current set-up used.
+  int calibration_runs_ = 0;
+  std::string calibration_by_;
+  records::calibration_station calibration_at_;
+  std::optional<std::string> resume_target_;
+  bool calibration_open_ = false;  // running and not stored: leaving the state abandons it
+  int calibration_done_ = 0;       // north seeks finished
+  std::string serial_;
+  std::string instrument_name_;
+  double gyro_constant_used_ = 0.0;
+  std::int64_t gyro_calibration_used_ = 0;
+  // Where site_.convergence was computed: the configured approximate position.
+  std::pair<double, double> convergence_point_{config_.approx_northing, config_.approx_easting};
 
   mutable std::mutex view_mutex_;  // guards the two below, read from any thread
   station_view_data view_;

@@ -49,6 +49,8 @@ asio::awaitable<void> station::connect_job(std::uint64_t g) {
       if (!current(g)) co_return;
       if (probed) {
         caps_ = capabilities_in_use(config_, *probed);
+        serial_ = who ? who->serial : std::string();
+        instrument_name_ = who ? who->name : std::string();
         {
           std::lock_guard lock(view_mutex_);
           if (who) view_.instrument = *who;
@@ -146,15 +148,19 @@ asio::awaitable<void> station::orient_job(std::uint64_t g) {
     fail_job(g, seek.error(), station_event_kind::orient_failed, "north seek");
     co_return;
   }
-  const double omega = geo::orientation_from_gyro(seek->hz, seek->gyro_azimuth,
-                                                  geo::arcsec_to_rad(config_.gyro_constant_arcsec),
-                                                  site_.convergence);
+  // The latest accepted calibration of this instrument, else the configured constant.
+  const auto [constant, calibration] = gyro_constant_in_use();
+  gyro_constant_used_ = constant;
+  gyro_calibration_used_ = calibration;
+  const double omega =
+      geo::orientation_from_gyro(seek->hz, seek->gyro_azimuth, constant, site_.convergence);
   omega_gyro_ = omega;
   setup_failures_ = 0;
-  char text[128];
-  std::snprintf(text, sizeof text, "omega %.6f deg (convergence %.2f\", gyro constant %.2f\")",
+  char text[160];
+  std::snprintf(text, sizeof text, "omega %.6f deg (convergence %.2f\", gyro constant %.2f\"%s)",
                 geo::rad_to_deg(omega), geo::rad_to_arcsec(site_.convergence),
-                config_.gyro_constant_arcsec);
+                geo::rad_to_arcsec(constant),
+                calibration ? (", calibration " + std::to_string(calibration)).c_str() : "");
   respond(g, station_event_kind::oriented, text);
 }
 
@@ -438,9 +444,12 @@ void station::finish_setup(const geo::station_setup& setup, std::string method,
   record.height = setup.station.height;
   record.omega = setup.omega;
   record.convergence = site_.convergence;
-  record.gyro_constant = geo::arcsec_to_rad(config_.gyro_constant_arcsec);
+  // The constant the orientation used (without a gyro: none was, the configured one is kept).
+  const bool gyro_used = caps_.gyro && omega_gyro_;
+  record.gyro_constant =
+      gyro_used ? gyro_constant_used_ : geo::arcsec_to_rad(config_.gyro_constant_arcsec);
   record.control_points_version = items()->control_points_version;
-  record.gyro_calibration = 0;  // the configured constant
+  record.gyro_calibration = gyro_used ? gyro_calibration_used_ : 0;  // 0: the configured constant
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c)
       record.covariance[static_cast<std::size_t>(r * 4 + c)] = setup.covariance(r, c);

@@ -10,4 +10,5 @@ target_sources(gyrorts_service PRIVATE
   seq_ceiling.cpp
   site.cpp
   site_versions.cpp
+  gyro_calibrations.cpp
 )

@@ -371,6 +371,49 @@ std::string memory_backend::extra_metrics() {
   return "# TYPE gyrorts_test_backend gauge\ngyrorts_test_backend 1\n";
 }
 
+boost::asio::awaitable<result<std::string>> memory_backend::start_gyro_calibration(
+    const std::string& station, int runs, const std::string& role, const std::string& actor) {
+  (void)role;
+  const std::lock_guard lock(mutex_);
+  const auto it = stations_.find(station);
+  if (it == stations_.end())
+    co_return failure{errc::unknown_station, "unknown station '" + station + "'"};
+  if (!database_up_) co_return failure{errc::db_unavailable, "database down"};
+  calibrations_.push_back({{"id", calibrations_.size() + 1},
+                           {"station", station},
+                           {"runs", runs},
+                           {"by", actor},
+                           {"accepted", false},
+                           {"accepted_by", nullptr}});
+  co_return std::string("calibrating_gyro");
+}
+
+boost::asio::awaitable<result<nlohmann::json>> memory_backend::gyro_calibrations(
+    const std::string& station) {
+  const std::lock_guard lock(mutex_);
+  if (!stations_.contains(station))
+    co_return failure{errc::unknown_station, "unknown station '" + station + "'"};
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : calibrations_)
+    if (c["station"] == station) out.push_back(c);
+  co_return out;
+}
+
+boost::asio::awaitable<result<nlohmann::json>> memory_backend::accept_gyro_calibration(
+    const std::string& station, std::int64_t id, const std::string& actor) {
+  const std::lock_guard lock(mutex_);
+  if (!stations_.contains(station))
+    co_return failure{errc::unknown_station, "unknown station '" + station + "'"};
+  for (auto& c : calibrations_) {
+    if (c["station"] != station || c["id"] != id) continue;
+    if (c["accepted"] == true) co_return failure{errc::invalid_in_state, "already accepted"};
+    c["accepted"] = true;
+    c["accepted_by"] = actor;
+    co_return c;
+  }
+  co_return failure{errc::unknown_id, "no gyro calibration " + std::to_string(id)};
+}
+
 command_request memory_backend::last_command() {
   const std::lock_guard lock(mutex_);
   return last_command_;

@@ -58,6 +58,16 @@ class memory_backend : public backend {
   std::string crs() override { return "EPSG:4549"; }
   std::string extra_metrics() override;
 
+  // Gyro calibrations: a test double that calibrates at once (the state does not change), each
+  // {"id", "station", "runs", "by", "accepted", "accepted_by"}.
+  boost::asio::awaitable<result<std::string>> start_gyro_calibration(
+      const std::string& station, int runs, const std::string& role,
+      const std::string& actor) override;
+  boost::asio::awaitable<result<nlohmann::json>> gyro_calibrations(
+      const std::string& station) override;
+  boost::asio::awaitable<result<nlohmann::json>> accept_gyro_calibration(
+      const std::string& station, std::int64_t id, const std::string& actor) override;
+
   // The last command the backend was given (to check role and actor).
   command_request last_command();
 
@@ -78,6 +88,7 @@ class memory_backend : public backend {
   nlohmann::json control_points_;
   nlohmann::json targets_;
   std::map<std::string, nlohmann::json, std::less<>> versions_;  // kind -> array
+  nlohmann::json calibrations_ = nlohmann::json::array();
   std::vector<service::fix> database_;
   std::vector<service::setup_record> setups_;
   command_request last_command_;

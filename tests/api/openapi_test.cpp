@@ -108,7 +108,9 @@ TEST(openapi, the_running_server_has_every_documented_route) {
       std::string target = std::string(api_prefix) + path;
       if (const auto at = target.find("{id}"); at != std::string::npos) target.replace(at, 4, "s1");
       std::string body;
+      if (const auto at = target.find("{n}"); at != std::string::npos) target.replace(at, 3, "1");
       if (method == "post") body = R"({"command":"reset"})";
+      if (method == "post" && path == "/stations/{id}/gyro_calibrations") body = R"({"runs":5})";
       if (method == "put") {  // what is there now, so that later checks still find t1
         const auto now = testing::http_call(server.port(), http::verb::get, target, operator_token);
         body = now.json()[path.substr(1)].dump();
@@ -123,6 +125,8 @@ TEST(openapi, the_running_server_has_every_documented_route) {
       EXPECT_LT(r.status, 500u) << method << " " << target;
       if (path == "/stream") {
         EXPECT_EQ(r.status, 426u);
+      } else if (op["operationId"] == "startGyroCalibration") {
+        EXPECT_EQ(r.status, 202u) << method << " " << target << " " << r.body;
       } else if (path != "/analysis") {  // the test backend has no configured truth: 422
         EXPECT_EQ(r.status, 200u) << method << " " << target << " " << r.body;
       }

@@ -44,3 +44,4 @@ target_compile_definitions(e2e_clock_tests PRIVATE
 add_dependencies(e2e_clock_tests e2e_timerfd_passthrough)
 e2e_add_test(e2e_outage_tests TIMEOUT 420 SOURCES outage_test.cpp)
 e2e_add_test(e2e_site_tests TIMEOUT 300 SOURCES site_test.cpp)
+e2e_add_test(e2e_calibration_tests TIMEOUT 480 SOURCES calibration_test.cpp)

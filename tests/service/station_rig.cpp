@@ -45,6 +45,18 @@ station_rig::station_rig() {
   config.gyro_sigma_arcsec = 20.0;
 }
 
+namespace {
+
+asio::awaitable<service::result<service::records::gyro_calibration_record>> fake_store(
+    station_rig* rig, service::records::gyro_calibration_record c) {
+  if (rig->store_fails) co_return service::failure(service::errc::db_unavailable, "store down");
+  c.id = static_cast<std::int64_t>(rig->calibrations.size()) + 1;
+  rig->calibrations.push_back(c);
+  co_return c;
+}
+
+}  // namespace
+
 void station_rig::start() {
   service::site_config site;  // grid scale and convergence are set below: the world is plain
   site.lat_deg = 35.0;
@@ -63,6 +75,12 @@ void station_rig::start() {
   };
   sinks.on_setup = [this](const service::setup_record& r) {
     setups.push_back(r);
+  };
+  sinks.store_calibration = [this](service::records::gyro_calibration_record c) {
+    return fake_store(this, std::move(c));
+  };
+  sinks.accepted_constant = [this](const std::string&) {
+    return accepted;
   };
   station = std::make_shared<service::station>(
       asio::make_strand(asio::any_io_executor(io.get_executor())), config, std::move(model), items,
@@ -104,6 +122,16 @@ service::result<std::string> station_rig::command(const std::string& name,
   std::optional<service::result<std::string>> answer;
   asio::co_spawn(
       io, station->command(name, std::move(target), "operator", "test"),
+      [&](std::exception_ptr, service::result<std::string> r) { answer = std::move(r); });
+  run_until([&] { return answer.has_value(); });
+  if (!answer) return service::failure(service::errc::busy, "no answer");
+  return *answer;
+}
+
+service::result<std::string> station_rig::calibrate(int runs) {
+  std::optional<service::result<std::string>> answer;
+  asio::co_spawn(
+      io, station->start_gyro_calibration(runs, "operator", "test"),
       [&](std::exception_ptr, service::result<std::string> r) { answer = std::move(r); });
   run_until([&] { return answer.has_value(); });
   if (!answer) return service::failure(service::errc::busy, "no answer");

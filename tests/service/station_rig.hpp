@@ -26,6 +26,11 @@ struct station_rig {
   std::vector<service::station_event> events;
   std::vector<service::fix> fixes;
   std::vector<service::setup_record> setups;
+  // Gyro calibrations: what the station stored (ids 1, 2, ...), a store that fails when
+  // `store_fails`, and the accepted constant the station is given (none: the configured one).
+  std::vector<service::records::gyro_calibration_record> calibrations;
+  bool store_fails = false;
+  std::optional<service::records::accepted_gyro_constant> accepted;
 
   station_rig();
   // Makes the station from `config`, `items` and `script` (change them first) and starts it.
@@ -41,6 +46,8 @@ struct station_rig {
   // An instruction as the API gives it (role operator); the station's answer.
   service::result<std::string> command(const std::string& name,
                                        std::optional<std::string> target = std::nullopt);
+  // POST /stations/{id}/gyro_calibrations as the API gives it (role operator).
+  service::result<std::string> calibrate(int runs);
   // The state changes so far as "from -event-> to" lines ("event" is the reason's first word).
   std::vector<std::string> transitions() const;
   bool saw_transition(const std::string& from, const std::string& to) const;

@@ -114,6 +114,8 @@ bool bring(station_rig& r, st s, bool hold, const std::function<void()>& before_
       return r.reach(st::target_lost);
     case st::alert:
       return false;  // reached by its own recipe (the automatic mode gives up)
+    case st::calibrating_gyro:
+      return false;  // reached by its own recipe (take_calibration_row)
   }
   return false;
 }
@@ -124,8 +126,67 @@ bool bring_to_alert(station_rig& r) {
   return r.command("manual").has_value();
 }
 
+// A free station on CP1 and CP2 (what a gyro calibration needs), in manual mode: set_up.
+bool bring_free_station(station_rig& r) {
+  return bring(r, st::control_point_found, false) && r.command("accept").has_value() &&
+         r.run_until([&] {
+           return r.saw_transition("registering_control_point", "ready_for_control_point");
+         }) &&
+         r.command("search_control_point").has_value() && r.reach(st::control_point_found) &&
+         r.command("accept").has_value() && r.reach(st::set_up);
+}
+
+// The rows into and out of calibrating_gyro.
+std::string take_calibration_row(const service::transition_row& row) {
+  station_rig r;
+  r.config.setup_method = "free_station";
+  r.config.control_points = {"CP1", "CP2"};
+  const std::string event_name(service::to_string(row.event));
+  const auto taken = [&] {
+    return r.run_until([&] { return r.saw_transition(name(row.from), event_name, name(row.to)); });
+  };
+  const auto event = row.event;
+  r.start();
+  if (!bring_free_station(r)) return "could not set up by free station";
+  if (row.from == st::tracking || row.from == st::target_lost) {
+    if (!r.command("search_target", "face-1").has_value() || !r.reach(st::target_found) ||
+        !r.command("track").has_value() || !r.reach(st::tracking))
+      return "could not reach tracking";
+    if (row.from == st::target_lost) {
+      r.script->prism("face-1")->hidden = true;
+      if (!r.reach(st::target_lost)) return "could not reach target_lost";
+    }
+  }
+  if (event == ev::calibrate_gyro) {
+    const auto answer = r.calibrate(2);
+    if (!answer) return "the calibration was refused: " + answer.error().message;
+    return taken() ? std::string() : "never " + name(row.from) + " -> " + name(row.to);
+  }
+  // From calibrating_gyro: the runs last while an instruction or a fault ends them; they end by
+  // themselves for `calibrated`, and the store fails for `calibration_failed`.
+  if (event == ev::calibration_failed) r.store_fails = true;
+  if (event == ev::link_lost) {
+    r.script->fail_next["north_seek"] = {fake_errc::link_down};
+  } else if (event != ev::calibrated && event != ev::calibration_failed) {
+    r.script->takes["north_seek"] = long_time;
+  }
+  if (!r.calibrate(2).has_value()) return "could not start a calibration";
+  if (service::is_instruction(event)) {
+    if (!r.reach(st::calibrating_gyro)) return "not calibrating";
+    const auto answer = r.command(event_name);
+    if (!answer) return "the instruction was refused: " + answer.error().message;
+  }
+  if (!taken()) return "never " + name(row.from) + " -> " + name(row.to);
+  // Only a calibration that ended with `calibrated` is stored.
+  if ((event == ev::calibrated) != (r.calibrations.size() == 1))
+    return std::to_string(r.calibrations.size()) + " calibrations stored";
+  return {};
+}
+
 // Runs one row on a fresh rig; an empty string when the station took the row, else what happened.
 std::string take_row(const service::transition_row& row) {
+  if (row.from == st::calibrating_gyro || row.event == ev::calibrate_gyro)
+    return take_calibration_row(row);
   station_rig r;
   const std::string event_name(service::to_string(row.event));
   const auto taken = [&] {

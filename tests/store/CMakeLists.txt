@@ -9,7 +9,7 @@ gyrorts_add_test(store_journal_tests LABEL unit
 
 gyrorts_add_test(store_integration_tests LABEL integration
   SOURCES migrations_test.cpp writer_test.cpp queries_test.cpp geodetic_test.cpp
-    site_records_test.cpp
+    site_records_test.cpp gyro_calibrations_test.cpp
   LIBS store_test_support gyrorts_app
   TIMEOUT 120)
 

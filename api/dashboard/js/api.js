@@ -72,6 +72,15 @@ export function sendCommand(id, command, target) {
   return request('POST', `/stations/${encodeURIComponent(id)}/commands`, body);
 }
 
+// Gyro calibrations (docs/api.md, "Gyro calibrations").
+export const startCalibration = (id, runs) =>
+    request('POST', `/stations/${encodeURIComponent(id)}/gyro_calibrations`, {runs});
+export const getCalibrations = (id) =>
+    request('GET', `/stations/${encodeURIComponent(id)}/gyro_calibrations`)
+        .then((d) => d.gyro_calibrations ?? []);
+export const acceptCalibration = (id, n) => request(
+    'POST', `/stations/${encodeURIComponent(id)}/gyro_calibrations/${encodeURIComponent(n)}/accept`);
+
 // The token's role, found without side effects: an empty command body is refused as malformed
 // (400) after the access check, so an operator gets 400 and a viewer 403. Answers 'operator',
 // 'viewer', 'anonymous' (no token) or throws ApiError (401 for an unknown token).

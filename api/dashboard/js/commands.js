@@ -63,7 +63,16 @@ export const INSTRUCTIONS = Object.freeze({
     ['moved', 'levelling'],
     ['reset', 'idle'],
   ],
+  calibrating_gyro: [
+    ['stop', 'set_up'],
+    ['moved', 'levelling'],
+    ['reset', 'idle'],
+  ],
 });
+
+// The states a gyro calibration starts from (POST /stations/{id}/gyro_calibrations; the set-up
+// must also be a free station on two control points or more: the server says so otherwise).
+export const CALIBRATION_STATES = Object.freeze(new Set(['set_up', 'tracking', 'target_lost']));
 
 // Every state the station can be in, in the order of the paper's Fig. 4.
 export const STATES = Object.freeze(Object.keys(INSTRUCTIONS));
@@ -78,7 +87,7 @@ export const DESCRIPTIONS = Object.freeze({
   register: 'Compute the set-up from the control points registered so far',
   search_target: 'Search the target',
   track: 'Start the tracking-measuring loop on the prism found',
-  stop: 'Stop searching or tracking',
+  stop: 'Stop searching, tracking or calibrating (a calibration stopped stores nothing)',
   moved: 'The support advanced: set up again from levelling',
   reset: 'Start again from scratch (keeps the link)',
   auto: 'Automatic mode: the station gives its own instructions',
@@ -118,6 +127,7 @@ export function stateClass(state) {
     case 'searching_control_point':
     case 'registering_control_point':
     case 'searching_target':
+    case 'calibrating_gyro':
       return 'busy';
     case 'set_up':
     case 'target_found':

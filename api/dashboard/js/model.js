@@ -66,6 +66,7 @@ export class Model {
     s.target = view.target ?? null;
     s.setup = view.setup ?? null;
     s.instrument = view.instrument ?? null;
+    s.calibration = view.calibration ?? null;
     if (view.last_fix && (!s.lastFix || view.last_fix.seq > s.lastFix.seq))
       s.lastFix = view.last_fix;
     this.markStation(s.id);

@@ -1,7 +1,15 @@
 // panels.js: the station cards (state, set-up quality, last fix, rate, latency, stream status,
 // command buttons) and the event log.
 
-import {DESCRIPTIONS, DESTRUCTIVE, humanState, stateClass, validCommands} from './commands.js';
+import * as api from './api.js';
+import {
+  CALIBRATION_STATES,
+  DESCRIPTIONS,
+  DESTRUCTIVE,
+  humanState,
+  stateClass,
+  validCommands,
+} from './commands.js';
 import {clock, coord, duration, el, fixed, mm} from './format.js';
 
 function row(dl, name, key) {
@@ -68,6 +76,14 @@ export class StationCard {
 
     this.commands = el('div', {class: 'commands', 'data-role': 'commands'});
     this.node.appendChild(this.commands);
+    this.calibration = el('div', {class: 'block calibration', 'data-role': 'calibration'});
+    this.calibration.appendChild(el('h3', {}, 'Gyro calibration'));
+    this.calibrationStatus = el('p', {class: 'hint', 'data-role': 'calibration-status'}, '—');
+    this.calibrationControls = el('div', {class: 'commands'});
+    this.calibrationList = el('div', {class: 'calibration-list', 'data-role': 'calibrations'});
+    this.calibration.append(this.calibrationStatus, this.calibrationControls, this.calibrationList);
+    this.node.appendChild(this.calibration);
+    this.calibrationKey = '';
     this.notice = el('div', {class: 'notice', role: 'status', 'data-role': 'notice'});
     this.node.appendChild(this.notice);
   }
@@ -125,6 +141,96 @@ export class StationCard {
     this.count.textContent = `${s.fixCount} fixes`;
     this.count.dataset.count = String(s.fixCount);
     this.updateCommands(s, role, targets);
+    this.updateCalibration(s, role);
+  }
+
+  // The constant in use, a calibration's progress, and for an operator: start one, list them and
+  // accept one (docs/api.md, "Gyro calibrations").
+  updateCalibration(s, role) {
+    const c = s.calibration;
+    const su = s.setup;
+    this.calibrationStatus.textContent = c ?
+        `calibrating: ${c.done} of ${c.runs} north seeks (by ${c.by})` :
+        su ? `constant ${fixed(su.gyro_constant_arcsec, 2)}″ (${
+                 su.gyro_calibration ? `calibration ${su.gyro_calibration}` : 'configured'})` :
+             '—';
+    const key = `${role}|${s.state}|${s.busy}`;
+    if (key === this.calibrationKey) return;
+    this.calibrationKey = key;
+    this.calibrationControls.replaceChildren();
+    if (role !== 'operator') return;
+    if (CALIBRATION_STATES.has(s.state)) {
+      const runs = el('input', {
+        type: 'number',
+        min: '2',
+        max: '50',
+        value: '5',
+        class: 'runs',
+        'aria-label': 'north seeks',
+        'data-role': 'calibration-runs',
+      });
+      const start = el('button', {
+        type: 'button',
+        class: 'cmd',
+        'data-command': 'calibrate_gyro',
+        disabled: s.busy,
+        title: 'Determine the gyro constant from north seeks on this set-up (free station on two ' +
+            'control points or more) → calibrating gyro',
+      },
+                       'calibrate gyro');
+      start.addEventListener('click', () => this.startCalibration(Number(runs.value)));
+      this.calibrationControls.append(runs, start);
+    }
+    const list = el('button', {type: 'button', class: 'cmd quiet', 'data-command': 'calibrations'},
+                    'calibrations');
+    list.addEventListener('click', () => this.showCalibrations());
+    this.calibrationControls.appendChild(list);
+  }
+
+  async startCalibration(runs) {
+    try {
+      const res = await api.startCalibration(this.id, runs);
+      this.showNotice(`calibrate gyro: ${runs} north seeks, now ${humanState(res.state)}`, 'ok');
+    } catch (e) {
+      this.showNotice(
+          e.status === 409 ? `Refused: ${e.message}` : `${e.code}: ${e.message}`, 'error');
+    }
+  }
+
+  async showCalibrations() {
+    let list;
+    try {
+      list = await api.getCalibrations(this.id);
+    } catch (e) {
+      this.showNotice(`${e.code}: ${e.message}`, 'error');
+      return;
+    }
+    const rows = list.slice(-5).reverse().map((c) => {
+      const test = c.outlier_test?.passed ? '' : ` · run ${c.outlier_test?.suspect_run} suspect`;
+      const line = el('div', {class: 'calibration-row', 'data-calibration': String(c.id)},
+                      `#${c.id} ${fixed(c.gyro_constant_arcsec, 2)}″ ± ${
+                          fixed(c.sigma_mean_arcsec, 2)}″ (${c.runs} runs)${test} `);
+      if (c.accepted) {
+        line.appendChild(el('span', {class: 'ok'}, `accepted by ${c.accepted_by}`));
+      } else {
+        const b = el('button', {type: 'button', class: 'cmd', 'data-command': 'accept_calibration'},
+                     'accept');
+        b.addEventListener('click', async () => {
+          try {
+            await api.acceptCalibration(this.id, c.id);
+            this.showNotice(`calibration ${c.id} accepted: the next set-ups use it`, 'ok');
+          } catch (e) {
+            this.showNotice(
+                e.status === 409 ? `Refused: ${e.message}` : `${e.code}: ${e.message}`, 'error');
+          }
+          this.showCalibrations();
+        });
+        line.appendChild(b);
+      }
+      return line;
+    });
+    if (!rows.length) rows.push(el('p', {class: 'hint'}, 'No gyro calibration yet.'));
+    this.calibrationList.replaceChildren(...rows);
   }
 
   updateStream(st, now) {
