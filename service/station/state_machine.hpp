@@ -40,7 +40,7 @@ enum class station_event_kind : std::uint8_t {
   stop,
   moved,
   reset,
-  calibrate_gyro,  // POST /stations/{id}/gyro_calibrations (takes a number of runs)
+  calibrate_gyro,  // a gyro calibration (the API route gyro_calibrations, with a number of runs)
   // Responses of the instrument (or of the station's own computation).
   connected,
   link_lost,

@@ -22,7 +22,9 @@ probe probe_for(const route& r) {
   if (r.pattern == "/tracks") p.target += "?target=t1";
   if (r.pattern == "/analysis")
     p.target += "?target=t1&truth_northing=1&truth_easting=2&truth_height=3";
+  if (const auto at = p.target.find("{n}"); at != std::string::npos) p.target.replace(at, 3, "1");
   if (r.method == http::verb::post) p.body = R"({"command":"reset"})";
+  if (r.operation_id == std::string_view("startGyroCalibration")) p.body = R"({"runs":5})";
   if (r.pattern == "/control_points" && r.method == http::verb::put)
     p.body = R"([{"id":"cp1","northing":1,"easting":2,"height":3}])";
   if (r.pattern == "/targets" && r.method == http::verb::put) p.body = R"([{"id":"t1"}])";
@@ -38,6 +40,7 @@ unsigned call(std::uint16_t port, const route& r, const std::string& token) {
 }
 
 unsigned ok_status(const route& r) {
+  if (r.operation_id == std::string_view("startGyroCalibration")) return 202u;
   return r.handler == nullptr ? 101u : 200u;
 }
 
