@@ -1,6 +1,7 @@
 // data_handlers.cpp: control points, targets, set-ups, tracks (JSON, GeoJSON, grid GeoJSON) and
 // analysis.
 #include "api/handlers.hpp"
+#include "service/analysis/advances.hpp"
 #include "service/hub/fix_json.hpp"
 
 #include <cmath>
@@ -126,6 +127,17 @@ reply put_targets(request_context& ctx) {
   auto stored = co_await ctx.service.put_targets(*list);
   if (!stored) co_return stored.error();
   co_return json_response({{"targets", std::move(*stored)}});
+}
+
+reply advances(request_context& ctx) {
+  std::optional<std::string> station;
+  if (const auto s = ctx.target.query.get("station"); s && !s->empty()) station = std::string(*s);
+  const auto range = range_of(ctx.target.query);
+  if (!range) co_return range.error();
+  auto list = co_await ctx.service.setups(station);
+  if (!list) co_return list.error();
+  const auto rows = service::advance_rows(*list, range->first, range->second);
+  co_return json_response(service::advances_to_json(rows, service::advance_days(rows)));
 }
 
 reply setups(request_context& ctx) {

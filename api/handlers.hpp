@@ -19,6 +19,7 @@ reply put_control_points(request_context& ctx);
 reply get_targets(request_context& ctx);
 reply put_targets(request_context& ctx);
 reply setups(request_context& ctx);
+reply advances(request_context& ctx);
 reply tracks(request_context& ctx);
 reply analysis(request_context& ctx);
 

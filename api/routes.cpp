@@ -28,6 +28,7 @@ std::span<const route> routes() {
       route{http::verb::get, "/targets", access::read, "getTargets", handlers::get_targets},
       route{http::verb::put, "/targets", access::write, "putTargets", handlers::put_targets},
       route{http::verb::get, "/setups", access::read, "listSetups", handlers::setups},
+      route{http::verb::get, "/advances", access::read, "listAdvances", handlers::advances},
       route{http::verb::get, "/tracks", access::read, "getTracks", handlers::tracks},
       route{http::verb::get, "/analysis", access::read, "getAnalysis", handlers::analysis},
       route{http::verb::get, "/passes", access::read, "getPasses", handlers::passes},

@@ -8,7 +8,9 @@
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/use_awaitable.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace gyrorts::app {
 
@@ -110,8 +112,34 @@ nlohmann::json service_backend::control_points() {
 }
 
 nlohmann::json service_backend::targets() {
+  // Each target's corridor as the first station that tracks it sees it: `region` where the face
+  // is now, `corridor` the reference, its anchor and the offset (docs/configuration.md).
+  std::map<std::string, std::pair<std::string, service::corridor_view>> seen;
+  for (const auto& st : nodes_.stations()) {
+    const auto& listed = st->config_targets();
+    for (auto& v : st->corridors())
+      if (std::find(listed.begin(), listed.end(), v.target) != listed.end() &&
+          !seen.contains(v.target))
+        seen.emplace(v.target, std::pair{st->id(), std::move(v)});
+  }
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& t : nodes_.items()->targets) out.push_back(service::to_json(t));
+  for (const auto& t : nodes_.items()->targets) {
+    auto j = service::to_json(t);
+    if (const auto it = seen.find(t.id); it != seen.end()) {
+      const auto& [station, v] = it->second;
+      j["region"] = service::region_to_json(v.current);
+      nlohmann::json corridor = {{"station", station},
+                                 {"follows", t.region.follows},
+                                 {"anchored", v.anchored},
+                                 {"reference", service::region_to_json(v.anchor.reference)},
+                                 {"offset", {{"northing", v.offset_northing},
+                                             {"easting", v.offset_easting}}}};
+      if (v.anchored)
+        corridor["anchor"] = {{"northing", v.anchor.northing}, {"easting", v.anchor.easting}};
+      j["corridor"] = std::move(corridor);
+    }
+    out.push_back(std::move(j));
+  }
   return out;
 }
 

@@ -23,6 +23,9 @@ struct setup_record {
   std::string residuals_json;           // per control point residuals, JSON array text
   double sigma0 = 0.0;                  // a-posteriori sigma of unit weight (1 for a backsight)
   std::string quality;  // "ok", or the name of the suspect control point test failed
+  // The face at this set-up, JSON object text (service/station/face.hpp): the displacement from
+  // the previous set-up (advance and creep) and the corridors' anchors; "{}" when none.
+  std::string face_json = "{}";
 };
 
 }  // namespace gyrorts::service

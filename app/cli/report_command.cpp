@@ -2,6 +2,7 @@
 // tracks.
 #include "app/cli/command.hpp"
 #include "drivers/cli/options.hpp"
+#include "service/analysis/advances.hpp"
 #include "service/analysis/passes.hpp"
 #include "service/analysis/report_plots.hpp"
 #include "service/analysis/report_tables.hpp"
@@ -35,6 +36,7 @@ constexpr const char* usage_text =
     "usage: gyrorts report [--db URL] --target ID --truth N,E,H [options]\n"
     "       gyrorts report [--db URL] --truth-file FILE [--target ID]... [options]\n"
     "       gyrorts report [--db URL] --target ID --passes [options]\n"
+    "       gyrorts report [--db URL] --advances [--station ID] [--from T] [--to T] [options]\n"
     "  --control-point N,E,H|ID  the control point distances refer to (an ID needs --config)\n"
     "  --config FILE             service config: the measuring station's first control point,\n"
     "                            the targets' corridors (the face direction for --passes)\n"
@@ -42,6 +44,7 @@ constexpr const char* usage_text =
     "  --format json|table|markdown (default json)   --paper FILE  paper-tables.csv beside\n"
     "  --svg DIR                 write errors.svg, scatter.svg and plan.svg there\n"
     "  --passes                  split the tracks into passes; --min-pass-length M (default 10)\n"
+    "  --advances                the face advance per set-up and per day (of --station ID)\n"
     "  --pretty                  indent the JSON (--format json prints one compact document)\n"
     "  -h, --help                this text     --version  the version and git commit\n"
     "  Exit: 0 done, 1 failed (no fixes in the range, the database), 2 bad usage or input.\n";
@@ -66,6 +69,8 @@ struct options {
   std::string paper_path;
   std::string svg_dir;
   bool passes = false;
+  bool advances = false;
+  std::string station;
   double min_pass_length = 10.0;
   bool pretty = false;
   bool help = false;
@@ -86,7 +91,7 @@ std::optional<geo::grid_point> parse_point(const std::string& text) {
 }
 
 options parse_args(std::span<char* const> args) {
-  static constexpr std::array<cli::option, 14> known{{
+  static constexpr std::array<cli::option, 16> known{{
       {"--db", "URL"},
       {"--target", "ID", true},
       {"--truth", "N,E,H"},
@@ -101,6 +106,8 @@ options parse_args(std::span<char* const> args) {
       {"--passes", ""},
       {"--min-pass-length", "M"},
       {"--pretty", ""},
+      {"--advances", ""},
+      {"--station", "ID"},
   }};
   options o;
   const auto parsed = cli::parse(args, known);
@@ -145,6 +152,11 @@ options parse_args(std::span<char* const> args) {
       o.svg_dir = v;
     } else if (a == "--passes") {
       o.passes = true;
+    } else if (a == "--advances") {
+      o.advances = true;
+    } else if (a == "--station") {
+      o.station = v;
+      if (o.station.empty()) throw usage_error("option '--station' needs an id");
     } else if (a == "--pretty") {
       o.pretty = true;
     } else if (a == "--min-pass-length") {
@@ -154,12 +166,18 @@ options parse_args(std::span<char* const> args) {
     }
   }
   if (o.db.empty()) throw usage_error("no database: give --db URL or set GYRORTS_DB_URL");
+  if (o.from && o.to && *o.from > *o.to) throw usage_error("--from is after --to");
+  if (o.advances) {
+    if (o.truth || !o.truth_file.empty() || o.passes || !o.targets.empty())
+      throw usage_error("--advances takes no --target, --truth, --truth-file or --passes");
+    return o;
+  }
+  if (!o.station.empty()) throw usage_error("--station goes with --advances");
   if (o.truth && !o.truth_file.empty()) throw usage_error("give --truth or --truth-file, not both");
   if (o.truth && o.targets.size() != 1) throw usage_error("--truth needs exactly one --target");
   if (o.truth_file.empty() && o.targets.empty()) throw usage_error("--target ID is required");
   if (!o.truth && o.truth_file.empty() && !o.passes)
     throw usage_error("give --truth N,E,H, --truth-file FILE or --passes");
-  if (o.from && o.to && *o.from > *o.to) throw usage_error("--from is after --to");
   return o;
 }
 
@@ -249,7 +267,29 @@ void write_file(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
+// --advances: the stored set-ups' advance and creep, per set-up and per day.
+int run_advances(const options& o) {
+  service::store::query_client db(o.db);
+  const auto setups =
+      db.setups(o.station.empty() ? std::nullopt : std::optional<std::string>(o.station));
+  const auto rows = service::advance_rows(setups, o.from, o.to);
+  if (rows.empty()) {
+    std::cerr << "gyrorts report: no set-up with an advance in the range\n";
+    return 1;
+  }
+  const auto days = service::advance_days(rows);
+  if (o.format == service::report_format::json) {
+    const auto out = service::advances_to_json(rows, days);
+    std::cout << (o.pretty ? out.dump(2) : out.dump()) << "\n";
+  } else {
+    std::cout << service::format_advances(rows, days,
+                                          o.format == service::report_format::markdown);
+  }
+  return 0;
+}
+
 int run(const options& o) {
+  if (o.advances) return run_advances(o);
   std::optional<service::service_config> config;
   if (!o.config_path.empty()) {
     try {

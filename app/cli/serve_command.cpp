@@ -379,6 +379,22 @@ int serve_command(std::span<char* const> args) {
   sinks.last_setup_id = [&](std::string_view station) {
     return writer.max_setup_id(std::string(station));
   };
+  // Where each station's last set-up left it (and its corridors' anchors): the database's last,
+  // or the journal's and the queue's when newer (the database down, or behind).
+  sinks.last_setup = [&](std::string_view station) -> std::optional<service::setup_record> {
+    auto best = writer.pending_setup(std::string(station));
+    if (queries) {
+      try {
+        if (auto stored = queries->last_setup(std::string(station));
+            stored && (!best || stored->id > best->id))
+          best = std::move(stored);
+      } catch (const std::exception& e) {
+        std::clog << "gyrorts serve: " << station << ": last set-up not read from the database ("
+                  << e.what() << "); the journal's is used\n";
+      }
+    }
+    return best;
+  };
   service::node_manager nodes(
       stations_ctx.get_executor(), config,
       [](asio::any_io_executor strand, const service::station_config& s) {

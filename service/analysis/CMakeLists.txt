@@ -2,6 +2,7 @@
 target_sources(gyrorts_service PRIVATE
   track_analysis.cpp
   passes.cpp
+  advances.cpp
   plots.cpp
   report_plots.cpp
   report_tables.cpp

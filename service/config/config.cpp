@@ -56,6 +56,9 @@ target_config parse_target(const field_reader& r) {
   t.region.max_height = region.number("max_height", 9000.0, -12000.0, 9000.0);
   if (t.region.min_height > t.region.max_height)
     throw config_error(region.key_of("min_height"), "must not exceed max_height");
+  t.region.follows = region.string("follows", "station");
+  if (t.region.follows != "station" && t.region.follows != "fixed")
+    throw config_error(region.key_of("follows"), "must be \"station\" or \"fixed\"");
   region.finish();
   const auto expected = r.object("expected");
   if (r.has("expected")) {
@@ -405,7 +408,8 @@ nlohmann::json to_json(const target_config& t) {
                      {"to_easting", t.region.to_easting},
                      {"half_width", t.region.half_width},
                      {"min_height", t.region.min_height},
-                     {"max_height", t.region.max_height}}}};
+                     {"max_height", t.region.max_height},
+                     {"follows", t.region.follows}}}};
   if (t.expected_northing)
     j["expected"] = {{"northing", *t.expected_northing},
                      {"easting", *t.expected_easting},

@@ -48,6 +48,10 @@ struct target_region {
   double to_northing = 0.0, to_easting = 0.0;
   double half_width = 5.0;
   double min_height = -1e9, max_height = 1e9;
+  // "station": the corridor moves with the station's set-ups (the support carrying the station
+  // advances with the face; docs/configuration.md, "Corridors that follow the face"); "fixed":
+  // it stays in grid coordinates.
+  std::string follows = "station";
 };
 
 struct target_config {

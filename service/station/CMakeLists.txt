@@ -5,9 +5,11 @@ target_sources(gyrorts_service PRIVATE
   search_plan.cpp
   capabilities.cpp
   validation.cpp
+  face.cpp
   station.cpp
   station_setup_jobs.cpp
   station_tracking.cpp
+  station_face.cpp
   poll_grid.cpp
   node_manager.cpp
   instrument_factory.cpp

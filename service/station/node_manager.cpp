@@ -22,11 +22,12 @@ node_manager::node_manager(asio::any_io_executor executor, service_config config
     station_sinks ss{sinks_.on_fix, sinks_.on_event, sinks_.on_setup};
     const std::int64_t next_seq = (sinks_.last_seq ? sinks_.last_seq(sc.id) : 0) + 1;
     const std::int64_t next_setup = (sinks_.last_setup_id ? sinks_.last_setup_id(sc.id) : 0) + 1;
+    auto restored = sinks_.last_setup ? sinks_.last_setup(sc.id) : std::nullopt;
     auto strand = asio::make_strand(executor_);
     auto instrument = make_instrument_(strand, sc);
-    stations_.push_back(std::make_shared<station>(std::move(strand), sc,
-                                                  site_model::make(config_.site, sc), items_,
-                                                  std::move(instrument), ss, next_seq, next_setup));
+    stations_.push_back(std::make_shared<station>(
+        std::move(strand), sc, site_model::make(config_.site, sc), items_, std::move(instrument),
+        ss, next_seq, next_setup, std::move(restored)));
   }
 }
 
@@ -49,12 +50,12 @@ std::shared_ptr<const catalogue> node_manager::items() const {
   return items_;
 }
 
-void node_manager::replace(std::shared_ptr<const catalogue> next) {
+void node_manager::replace(std::shared_ptr<const catalogue> next, bool reanchor) {
   {
     std::lock_guard lock(mutex_);
     items_ = next;
   }
-  for (const auto& s : stations_) s->replace_catalogue(next);
+  for (const auto& s : stations_) s->replace_catalogue(next, reanchor);
 }
 
 namespace {
@@ -94,7 +95,8 @@ result<void> node_manager::replace_targets(std::vector<target_config> list) {
   if (!used) return used;
   auto next = std::make_shared<catalogue>(*items());
   next->targets = std::move(list);
-  replace(std::move(next));
+  // The corridors given are where the face is now: each is anchored at the current set-up.
+  replace(std::move(next), true);
   return {};
 }
 

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct result_sinks {
   // never repeat across restarts.
   std::function<std::int64_t(std::string_view station)> last_seq;
   std::function<std::int64_t(std::string_view station)> last_setup_id;
+  // The station's last set-up (from the store and journal): where the next set-up starts and the
+  // corridors' anchors, taken back at start (empty: none).
+  std::function<std::optional<setup_record>(std::string_view station)> last_setup;
 };
 
 class node_manager {
@@ -54,7 +58,7 @@ class node_manager {
   result<void> replace_targets(std::vector<target_config> list);
 
  private:
-  void replace(std::shared_ptr<const catalogue> next);
+  void replace(std::shared_ptr<const catalogue> next, bool reanchor = false);
 
   boost::asio::any_io_executor executor_;
   service_config config_;

@@ -68,7 +68,8 @@ geodetic_position site_model::geodetic_of(const geo::grid_point& p) const {
 station::station(strand_type strand, station_config config, site_model site,
                  std::shared_ptr<const catalogue> items,
                  std::unique_ptr<drivers::instrument> instrument, station_sinks sinks,
-                 std::int64_t next_seq, std::int64_t next_setup_id)
+                 std::int64_t next_seq, std::int64_t next_setup_id,
+                 std::optional<setup_record> restored)
     : strand_(std::move(strand)),
       config_(std::move(config)),
       site_(std::move(site)),
@@ -79,6 +80,7 @@ station::station(strand_type strand, station_config config, site_model site,
       next_setup_id_(next_setup_id),
       jobs_done_(strand_),
       items_(std::move(items)) {
+  if (restored) restore(*restored);
   update_view();
 }
 
@@ -104,11 +106,6 @@ asio::awaitable<void> station::shutdown() {
 std::shared_ptr<const catalogue> station::items() const {
   std::lock_guard lock(view_mutex_);
   return items_;
-}
-
-void station::replace_catalogue(std::shared_ptr<const catalogue> items) {
-  std::lock_guard lock(view_mutex_);
-  items_ = std::move(items);
 }
 
 station_view_data station::view() const {
@@ -198,6 +195,7 @@ result<station_state> station::apply_instruction(station_event_kind event,
   }
   if (event == station_event_kind::accept && state_ == station_state::target_found)
     target_failures_ = 0;
+  if (event == station_event_kind::moved) moved_since_setup_ = true;
   if (event == station_event_kind::moved || event == station_event_kind::reset) forget_setup();
   if (event == station_event_kind::reset) {
     control_point_failures_ = 0;

@@ -12,6 +12,7 @@
 #include "service/fix.hpp"
 #include "service/setup_record.hpp"
 #include "service/station/state_machine.hpp"
+#include "service/station/face.hpp"
 #include "service/station/validation.hpp"
 #include "service/station_event.hpp"
 
@@ -74,15 +75,27 @@ struct station_view_data {
   std::string attention;
 };
 
+// One target's corridor as a station sees it: the reference, where it was anchored, and now.
+struct corridor_view {
+  std::string target;
+  bool anchored = false;  // false: not yet set up since the corridor was given (offset 0)
+  corridor_anchor anchor;
+  target_region current;
+  double offset_northing = 0.0, offset_easting = 0.0;
+};
+
 class station : public std::enable_shared_from_this<station> {
  public:
   using strand_type = boost::asio::strand<boost::asio::any_io_executor>;
   // The instrument must run on `strand` too (its I/O is driven from the station's jobs).
   station(strand_type strand, station_config config, site_model site,
           std::shared_ptr<const catalogue> items, std::unique_ptr<drivers::instrument> instrument,
-          station_sinks sinks, std::int64_t next_seq, std::int64_t next_setup_id);
+          station_sinks sinks, std::int64_t next_seq, std::int64_t next_setup_id,
+          std::optional<setup_record> restored = std::nullopt);
 
   const std::string& id() const { return config_.id; }
+  // The targets the configuration lists for this station (fixed at construction).
+  const std::vector<std::string>& config_targets() const { return config_targets_; }
   void start();
   // Cancels every job (their instrument operations and waits end at once), closes the instrument
   // and returns when the last job has finished; the station can not be restarted.
@@ -94,8 +107,15 @@ class station : public std::enable_shared_from_this<station> {
                                                       std::optional<std::string> target,
                                                       std::string role, std::string actor);
 
-  void replace_catalogue(std::shared_ptr<const catalogue> items);
+  // `reanchor`: the targets' corridors were given again (a PUT): each is anchored at the current
+  // set-up (at the next one when there is none).
+  void replace_catalogue(std::shared_ptr<const catalogue> items, bool reanchor = false);
   station_view_data view() const;
+  // The target as this station sees it now: a corridor that follows the station moved by the
+  // station's displacement since its anchor (station_face.cpp).
+  target_config placed(const target_config& target) const;
+  // Every target's corridor as this station sees it.
+  std::vector<corridor_view> corridors() const;
 
  private:
   using awaitable = boost::asio::awaitable<void>;
@@ -139,6 +159,10 @@ class station : public std::enable_shared_from_this<station> {
   void take_next(const std::string& id);
   void finish_setup(const geo::station_setup& setup, std::string method, std::string residuals,
                     double sigma0, std::string quality);
+  // The face at a new set-up (station_face.cpp): the advance since the last set-up, the anchors of
+  // corridors not yet anchored; the set-up record's face_json.
+  std::string face_at_setup(const setup_record& record);
+  void restore(const setup_record& last);
 
   // Measuring jobs (station_tracking.cpp).
   awaitable search_target_job(std::uint64_t generation);
@@ -153,6 +177,7 @@ class station : public std::enable_shared_from_this<station> {
 
   strand_type strand_;
   station_config config_;
+  const std::vector<std::string> config_targets_ = config_.targets;
   site_model site_;
   std::unique_ptr<drivers::instrument> instrument_;
   station_sinks sinks_;
@@ -194,6 +219,12 @@ class station : public std::enable_shared_from_this<station> {
   std::list<boost::asio::cancellation_signal> jobs_;
   boost::asio::steady_timer jobs_done_;
   std::uint64_t instrument_restarts_ = 0;  // instrument_->restarts() when last connected
+
+  bool moved_since_setup_ = false;  // a support move came after the last set-up
+
+  mutable std::mutex face_mutex_;  // guards the two below, read from any thread
+  std::optional<setup_record> last_setup_;  // the latest set-up (taken back at start)
+  std::map<std::string, corridor_anchor> anchors_;
 
   mutable std::mutex view_mutex_;  // guards the two below, read from any thread
   station_view_data view_;

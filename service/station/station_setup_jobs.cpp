@@ -446,6 +446,7 @@ void station::finish_setup(const geo::station_setup& setup, std::string method,
   record.residuals_json = std::move(residuals);
   record.sigma0 = sigma0;
   record.quality = std::move(quality);
+  record.face_json = face_at_setup(record);
   {
     std::lock_guard lock(view_mutex_);
     view_.setup = record;

@@ -64,12 +64,15 @@ bool station::instrument_restarted(std::uint64_t g) {
 asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   const auto cat = items();
   const std::string id = current_target_id();
-  const auto* target = cat->target(id);
-  if (!target || !setup_) {
+  const auto* listed = cat->target(id);
+  if (!listed || !setup_) {
     ++target_failures_;
-    respond(g, station_event_kind::not_found, target ? "not set up" : "unknown target " + id);
+    respond(g, station_event_kind::not_found, listed ? "not set up" : "unknown target " + id);
     co_return;
   }
+  // The corridor where the face is now (it follows the station's set-ups).
+  const target_config moved = placed(*listed);
+  const auto* target = &moved;
   const auto setup = *setup_;
   const auto sigma = sigma_for(nullptr);
   auto prism = co_await instrument_->set_prism_constant(target->prism_constant);
@@ -197,6 +200,7 @@ asio::awaitable<void> station::track_job(std::uint64_t g) {
                                    : std::max(std::abs(tilt.first - tilt_reference->first),
                                               std::abs(tilt.second - tilt_reference->second));
     if (jump > tilt_limit) {
+      moved_since_setup_ = true;
       forget_setup();
       char text[96];
       std::snprintf(text, sizeof text, "tilt jump of %.1f\": the support moved",

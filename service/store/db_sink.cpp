@@ -264,9 +264,9 @@ db_sink::db_sink(pqxx::connection& c, int srid) : c_(c) {
                  ", $3, $4, $5, $6, $7) ON CONFLICT DO NOTHING");
   c_.prepare("gyrorts_insert_setup",
              "INSERT INTO setups (station, id, t, northing, easting, height, omega, convergence,"
-             " gyro_constant, covariance, method, residuals, sigma0, quality) VALUES ($1, $2, " +
+             " gyro_constant, covariance, method, residuals, sigma0, quality, face) VALUES ($1, $2, " +
                  micros_to_timestamptz("$3::bigint") +
-                 ", $4, $5, $6, $7, $8, $9, $10::float8[], $11, $12::jsonb, $13, $14)"
+                 ", $4, $5, $6, $7, $8, $9, $10::float8[], $11, $12::jsonb, $13, $14, $15::jsonb)"
                  " ON CONFLICT (station, id) DO NOTHING");
 }
 
@@ -323,12 +323,14 @@ batch_result db_sink::write(std::span<const service::fix> fixes,
     std::string residuals = valid_utf8(s.residuals_json);
     if (residuals.empty()) residuals = "[]";
     if (!nlohmann::json::accept(residuals)) residuals = nlohmann::json(residuals).dump();
+    std::string face = valid_utf8(s.face_json);
+    if (face.empty() || !nlohmann::json::accept(face)) face = "{}";
     const pqxx::result r = tx.exec_prepared(
         "gyrorts_insert_setup", valid_utf8(s.station), s.id, to_micros(s.t),
         format_double(s.northing), format_double(s.easting), format_double(s.height),
         format_double(s.omega), format_double(s.convergence), format_double(s.gyro_constant),
         format_double_array(s.covariance), valid_utf8(s.method), residuals, format_double(s.sigma0),
-        valid_utf8(s.quality));
+        valid_utf8(s.quality), face);
     out.setups_inserted += static_cast<std::uint64_t>(r.affected_rows());
   }
   tx.commit();

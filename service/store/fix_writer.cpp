@@ -412,6 +412,14 @@ std::int64_t fix_writer::max_setup_id(const std::string& station) const {
   return best;
 }
 
+std::optional<service::setup_record> fix_writer::pending_setup(const std::string& station) const {
+  auto best = journal_.last_setup(station);
+  const std::lock_guard lk(m_);
+  for (const auto& s : queue_.setups)
+    if (s.station == station && (!best || s.id > best->id)) best = s;
+  return best;
+}
+
 std::string metrics_text(const writer_stats& s) {
   std::ostringstream o;
   const auto metric = [&](const char* name, const char* type, const char* help, auto value) {

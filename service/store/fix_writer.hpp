@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -97,6 +98,9 @@ class fix_writer {
   // The highest set-up id of `station` queued, in the journal or in the database (0 if none; the
   // journal and the queue only while the database is down).
   std::int64_t max_setup_id(const std::string& station) const;
+  // The set-up of `station` with the highest id queued or in the journal (what the database may
+  // not have yet); the caller compares it with the database's last.
+  std::optional<service::setup_record> pending_setup(const std::string& station) const;
 
  private:
   struct batch {

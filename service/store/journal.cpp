@@ -117,8 +117,8 @@ void journal::note_entry_locked(const journal_entry& entry) {
   if (const auto* f = std::get_if<service::fix>(&entry)) {
     note_seqs_locked({f, 1});
   } else if (const auto* s = std::get_if<service::setup_record>(&entry)) {
-    auto [it, inserted] = max_setup_id_.try_emplace(s->station, s->id);
-    if (!inserted) it->second = std::max(it->second, s->id);
+    auto [it, inserted] = last_setup_.try_emplace(s->station, *s);
+    if (!inserted && s->id > it->second.id) it->second = *s;
   }
 }
 
@@ -266,8 +266,15 @@ std::optional<std::int64_t> journal::max_seq(const std::string& station) const {
 
 std::optional<std::int64_t> journal::max_setup_id(const std::string& station) const {
   const std::lock_guard lk(m_);
-  const auto it = max_setup_id_.find(station);
-  if (it == max_setup_id_.end()) return std::nullopt;
+  const auto it = last_setup_.find(station);
+  if (it == last_setup_.end()) return std::nullopt;
+  return it->second.id;
+}
+
+std::optional<service::setup_record> journal::last_setup(const std::string& station) const {
+  const std::lock_guard lk(m_);
+  const auto it = last_setup_.find(station);
+  if (it == last_setup_.end()) return std::nullopt;
   return it->second;
 }
 

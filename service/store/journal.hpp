@@ -69,6 +69,8 @@ class journal {
   std::optional<std::int64_t> max_seq(const std::string& station) const;
   // The highest set-up id of `station` in any record this journal holds or held (since opening).
   std::optional<std::int64_t> max_setup_id(const std::string& station) const;
+  // The set-up of `station` with the highest id in any record this journal holds or held.
+  std::optional<service::setup_record> last_setup(const std::string& station) const;
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
@@ -94,7 +96,7 @@ class journal {
   bool dir_dirty_ = false;
   std::map<std::uint64_t, segment_info> segments_;  // by number, the active one included
   std::unordered_map<std::string, std::int64_t> max_seq_;
-  std::unordered_map<std::string, std::int64_t> max_setup_id_;
+  std::unordered_map<std::string, service::setup_record> last_setup_;
   std::uint64_t appended_ = 0;
   std::uint64_t synced_ = 0;
   std::uint64_t ignored_bytes_ = 0;

@@ -164,7 +164,7 @@ std::optional<journal_entry> decode_event(reader& r) {
   return journal_entry(std::move(e));
 }
 
-std::optional<journal_entry> decode_setup(reader& r) {
+std::optional<journal_entry> decode_setup(reader& r, bool with_face) {
   service::setup_record s;
   s.id = r.i64();
   s.station = r.str();
@@ -180,6 +180,7 @@ std::optional<journal_entry> decode_setup(reader& r) {
   s.residuals_json = r.str();
   s.sigma0 = r.f64();
   s.quality = r.str();
+  if (with_face) s.face_json = r.str();
   if (!r.ok()) return std::nullopt;
   return journal_entry(std::move(s));
 }
@@ -246,7 +247,7 @@ void encode_record(const service::station_event& e, std::string& out) {
 }
 
 void encode_record(const service::setup_record& s, std::string& out) {
-  frame(out, record_type::setup, [&] {
+  frame(out, record_type::setup_face, [&] {
     put_i64(out, s.id);
     put_str(out, s.station);
     put_time(out, s.t);
@@ -261,6 +262,7 @@ void encode_record(const service::setup_record& s, std::string& out) {
     put_str(out, s.residuals_json);
     put_f64(out, s.sigma0);
     put_str(out, s.quality);
+    put_str(out, s.face_json);
   });
 }
 
@@ -289,7 +291,10 @@ std::optional<decoded_record> decode_record(std::string_view bytes) {
       entry = decode_event(r);
       break;
     case record_type::setup:
-      entry = decode_setup(r);
+      entry = decode_setup(r, false);
+      break;
+    case record_type::setup_face:
+      entry = decode_setup(r, true);
       break;
     default:
       return std::nullopt;

@@ -35,7 +35,14 @@ inline constexpr std::size_t max_journal_string = 192u << 10;
 // XOR 0xFFFFFFFF); crc32("123456789") == 0xCBF43926. `seed` continues a previous value.
 std::uint32_t crc32(std::string_view bytes, std::uint32_t seed = 0);
 
-enum class record_type : std::uint8_t { fix = 1, event = 2, setup = 3, fix_geodetic = 4 };
+// setup_face: a set-up with its face (setup_record::face_json); setup: one journalled before.
+enum class record_type : std::uint8_t {
+  fix = 1,
+  event = 2,
+  setup = 3,
+  fix_geodetic = 4,
+  setup_face = 5
+};
 
 using journal_entry = std::variant<service::fix, service::station_event, service::setup_record>;
 

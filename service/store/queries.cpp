@@ -186,13 +186,40 @@ std::vector<service::fix> query_client::fixes_since(const std::string& station,
   });
 }
 
+namespace {
+
+const std::string setup_columns =
+    "SELECT station, id, " + timestamptz_to_micros("t") +
+    ", northing, easting, height, omega, convergence, gyro_constant,"
+    " array_to_string(covariance, ','), method, residuals::text, sigma0, quality, face::text"
+    " FROM setups";
+
+service::setup_record setup_of(const pqxx::row& r) {
+  service::setup_record s;
+  s.station = r[0].as<std::string>();
+  s.id = r[1].as<std::int64_t>();
+  s.t = from_micros(r[2].as<std::int64_t>());
+  s.northing = num(r[3]);
+  s.easting = num(r[4]);
+  s.height = num(r[5]);
+  s.omega = num(r[6]);
+  s.convergence = num(r[7]);
+  s.gyro_constant = num(r[8]);
+  parse_array(r[9], s.covariance);
+  s.method = r[10].as<std::string>();
+  s.residuals_json = r[11].as<std::string>();
+  s.sigma0 = num(r[12]);
+  s.quality = r[13].as<std::string>();
+  s.face_json = r[14].as<std::string>();
+  return s;
+}
+
+}  // namespace
+
 std::vector<service::setup_record> query_client::setups(const std::optional<std::string>& station,
                                                         std::size_t limit) {
   std::vector<std::string> params;
-  std::string sql =
-      "SELECT station, id, " + timestamptz_to_micros("t") +
-      ", northing, easting, height, omega, convergence, gyro_constant,"
-      " array_to_string(covariance, ','), method, residuals::text, sigma0, quality FROM setups";
+  std::string sql = setup_columns;
   if (station) {
     params.push_back(*station);
     sql += " WHERE station = $1";
@@ -200,25 +227,18 @@ std::vector<service::setup_record> query_client::setups(const std::optional<std:
   sql += " ORDER BY t, station, id LIMIT " + std::to_string(limit);
   return impl_->run([&](pqxx::transaction_base& tx) {
     std::vector<service::setup_record> out;
-    for (const auto& r : tx.exec_params(sql, pqxx::prepare::make_dynamic_params(params))) {
-      service::setup_record s;
-      s.station = r[0].as<std::string>();
-      s.id = r[1].as<std::int64_t>();
-      s.t = from_micros(r[2].as<std::int64_t>());
-      s.northing = num(r[3]);
-      s.easting = num(r[4]);
-      s.height = num(r[5]);
-      s.omega = num(r[6]);
-      s.convergence = num(r[7]);
-      s.gyro_constant = num(r[8]);
-      parse_array(r[9], s.covariance);
-      s.method = r[10].as<std::string>();
-      s.residuals_json = r[11].as<std::string>();
-      s.sigma0 = num(r[12]);
-      s.quality = r[13].as<std::string>();
-      out.push_back(std::move(s));
-    }
+    for (const auto& r : tx.exec_params(sql, pqxx::prepare::make_dynamic_params(params)))
+      out.push_back(setup_of(r));
     return out;
+  });
+}
+
+std::optional<service::setup_record> query_client::last_setup(const std::string& station) {
+  return impl_->run([&](pqxx::transaction_base& tx) -> std::optional<service::setup_record> {
+    const auto rows =
+        tx.exec_params(setup_columns + " WHERE station = $1 ORDER BY id DESC LIMIT 1", station);
+    if (rows.empty()) return std::nullopt;
+    return setup_of(rows[0]);
   });
 }
 

@@ -55,6 +55,8 @@ class query_client {
   // Set-ups oldest first (all stations when `station` is empty), at most `limit`.
   std::vector<service::setup_record> setups(const std::optional<std::string>& station,
                                             std::size_t limit = 10000);
+  // The stored set-up of `station` with the highest id (none: nullopt).
+  std::optional<service::setup_record> last_setup(const std::string& station);
   // The latest `limit` events of `station` with from <= t <= to, newest last.
   std::vector<service::station_event> events(const std::string& station, std::size_t limit,
                                              std::optional<time_point> from = std::nullopt,

@@ -43,3 +43,5 @@ target_compile_definitions(e2e_clock_tests PRIVATE
   GYRORTS_E2E_TIMERFD_SHIM="$<TARGET_FILE:e2e_timerfd_passthrough>")
 add_dependencies(e2e_clock_tests e2e_timerfd_passthrough)
 e2e_add_test(e2e_outage_tests TIMEOUT 420 SOURCES outage_test.cpp)
+# The advancing face: 20 support advances (and a restart after the tenth), minutes each.
+e2e_add_test(e2e_advance_tests TIMEOUT 600 SOURCES advance_test.cpp)

@@ -116,6 +116,9 @@ function startStation(view) {
     onState: (msg) => {
       model.addStateMessage(msg);
       refreshStation(msg.station);
+      // A new set-up: the corridors that follow the station have moved with it.
+      if (msg.state === 'set_up')
+        api.getTargets().then((list) => model.setTargets(list)).catch(() => {});
     },
     onRewind: () => {
       model.forgetTrails(view.id);

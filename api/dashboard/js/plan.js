@@ -231,8 +231,14 @@ export class PlanView {
           });
           regions.appendChild(svg('line', {x1, y1, x2, y2, class: 'corridor-axis'}));
         }
-        node.appendChild(
-            svg('title', {}, `search corridor of ${t.id} (half width ${r.half_width} m)`));
+        const off = t.corridor?.offset;
+        const moved = off ? `, moved ${Math.hypot(off.northing, off.easting).toFixed(2)} m` : '';
+        node.appendChild(svg(
+            'title', {}, `search corridor of ${t.id} (half width ${r.half_width} m${moved})`));
+        // Where the corridor is drawn, in grid coordinates (read by the browser test).
+        node.dataset.target = t.id;
+        node.dataset.fromNorthing = String(r.from_northing);
+        node.dataset.fromEasting = String(r.from_easting);
         regions.appendChild(node);
       }
       if (t.expected) {
