@@ -128,12 +128,12 @@ nlohmann::json service_backend::targets() {
     if (const auto it = seen.find(t.id); it != seen.end()) {
       const auto& [station, v] = it->second;
       j["region"] = service::region_to_json(v.current);
-      nlohmann::json corridor = {{"station", station},
-                                 {"follows", t.region.follows},
-                                 {"anchored", v.anchored},
-                                 {"reference", service::region_to_json(v.anchor.reference)},
-                                 {"offset", {{"northing", v.offset_northing},
-                                             {"easting", v.offset_easting}}}};
+      nlohmann::json corridor = {
+          {"station", station},
+          {"follows", t.region.follows},
+          {"anchored", v.anchored},
+          {"reference", service::region_to_json(v.anchor.reference)},
+          {"offset", {{"northing", v.offset_northing}, {"easting", v.offset_easting}}}};
       if (v.anchored)
         corridor["anchor"] = {{"northing", v.anchor.northing}, {"easting", v.anchor.easting}};
       j["corridor"] = std::move(corridor);

@@ -282,8 +282,7 @@ int run_advances(const options& o) {
     const auto out = service::advances_to_json(rows, days);
     std::cout << (o.pretty ? out.dump(2) : out.dump()) << "\n";
   } else {
-    std::cout << service::format_advances(rows, days,
-                                          o.format == service::report_format::markdown);
+    std::cout << service::format_advances(rows, days, o.format == service::report_format::markdown);
   }
   return 0;
 }

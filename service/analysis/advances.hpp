@@ -1,4 +1,4 @@
-// advances.hpp: the face's advance per set-up and per day, from the stored set-ups (docs/analysis.md).
+// advances.hpp: the face's advance per set-up and per day, from the stored set-ups.
 #pragma once
 
 #include "service/fix.hpp"

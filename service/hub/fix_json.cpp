@@ -187,7 +187,8 @@ nlohmann::json setup_to_json(const setup_record& setup) {
     residuals = nlohmann::json::parse(setup.residuals_json, nullptr, false);
     if (residuals.is_discarded()) residuals = nlohmann::json::array();
   }
-  auto face = nlohmann::json::parse(setup.face_json.empty() ? "{}" : setup.face_json, nullptr, false);
+  auto face =
+      nlohmann::json::parse(setup.face_json.empty() ? "{}" : setup.face_json, nullptr, false);
   if (face.is_discarded()) face = nlohmann::json::object();
   return {
       {"id", setup.id},

@@ -29,8 +29,8 @@ double face_azimuth(const target_region& r) {
   return std::atan2(r.to_easting - r.from_easting, r.to_northing - r.from_northing);
 }
 
-advance_figures split_displacement(const setup_record& from, const setup_record& to,
-                                   double azimuth, bool moved) {
+advance_figures split_displacement(const setup_record& from, const setup_record& to, double azimuth,
+                                   bool moved) {
   advance_figures a;
   a.previous_setup = from.id;
   a.moved = moved;
@@ -44,7 +44,9 @@ advance_figures split_displacement(const setup_record& from, const setup_record&
   a.creep = a.d_northing * un + a.d_easting * ue;
   a.advance = a.d_northing * wn + a.d_easting * we;
   // Covariance of the displacement: the sum of the two set-ups' (northing, easting) blocks.
-  const auto c = [&](std::size_t i) { return from.covariance[i] + to.covariance[i]; };
+  const auto c = [&](std::size_t i) {
+    return from.covariance[i] + to.covariance[i];
+  };
   const double cnn = c(0), cne = c(1), cee = c(5);
   const auto project = [&](double pn, double pe) {
     return std::sqrt(std::max(0.0, pn * pn * cnn + 2.0 * pn * pe * cne + pe * pe * cee));

@@ -1,4 +1,4 @@
-// face.hpp: the advancing face: corridors that follow the station's set-ups, and the advance and creep between two set-ups.
+// face.hpp: corridors that follow the station's set-ups; advance and creep between two set-ups.
 #pragma once
 
 #include "service/config/config.hpp"

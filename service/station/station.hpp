@@ -11,8 +11,8 @@
 #include "service/errors.hpp"
 #include "service/fix.hpp"
 #include "service/setup_record.hpp"
-#include "service/station/state_machine.hpp"
 #include "service/station/face.hpp"
+#include "service/station/state_machine.hpp"
 #include "service/station/validation.hpp"
 #include "service/station_event.hpp"
 
@@ -222,7 +222,7 @@ class station : public std::enable_shared_from_this<station> {
 
   bool moved_since_setup_ = false;  // a support move came after the last set-up
 
-  mutable std::mutex face_mutex_;  // guards the two below, read from any thread
+  mutable std::mutex face_mutex_;           // guards the two below, read from any thread
   std::optional<setup_record> last_setup_;  // the latest set-up (taken back at start)
   std::map<std::string, corridor_anchor> anchors_;
 

@@ -262,12 +262,13 @@ db_sink::db_sink(pqxx::connection& c, int srid) : c_(c) {
              "INSERT INTO events (station, t, kind, from_state, state, reason, role) VALUES ($1, " +
                  micros_to_timestamptz("$2::bigint") +
                  ", $3, $4, $5, $6, $7) ON CONFLICT DO NOTHING");
-  c_.prepare("gyrorts_insert_setup",
-             "INSERT INTO setups (station, id, t, northing, easting, height, omega, convergence,"
-             " gyro_constant, covariance, method, residuals, sigma0, quality, face) VALUES ($1, $2, " +
-                 micros_to_timestamptz("$3::bigint") +
-                 ", $4, $5, $6, $7, $8, $9, $10::float8[], $11, $12::jsonb, $13, $14, $15::jsonb)"
-                 " ON CONFLICT (station, id) DO NOTHING");
+  c_.prepare(
+      "gyrorts_insert_setup",
+      "INSERT INTO setups (station, id, t, northing, easting, height, omega, convergence,"
+      " gyro_constant, covariance, method, residuals, sigma0, quality, face) VALUES ($1, $2, " +
+          micros_to_timestamptz("$3::bigint") +
+          ", $4, $5, $6, $7, $8, $9, $10::float8[], $11, $12::jsonb, $13, $14, $15::jsonb)"
+          " ON CONFLICT (station, id) DO NOTHING");
 }
 
 batch_result db_sink::write(std::span<const service::fix> fixes,

@@ -15,7 +15,8 @@ constexpr double pi = std::numbers::pi;
 
 // The stored set-ups of `station` (GET /setups), oldest first.
 json setups_of(single_site& site) {
-  auto doc = http_get(site.serve->port, "/api/v1/setups?station=" + site.station, viewer_token).doc();
+  auto doc =
+      http_get(site.serve->port, "/api/v1/setups?station=" + site.station, viewer_token).doc();
   return doc.value("setups", json::array());
 }
 
@@ -107,9 +108,10 @@ void run_advances(bool restart) {
     EXPECT_GT(n, 5u) << "advance " << k;
     EXPECT_LT(error, 0.01) << "advance " << k << ": median error " << error << " m";
     worst_error = std::max(worst_error, error);
-    std::printf("advance %d: set-up %lld, advance %.4f m (sigma %.4f), creep %.4f m, error %.4f m\n",
-                k, static_cast<long long>(id), a["advance"].get<double>(), sa,
-                a["creep"].get<double>(), error);
+    std::printf(
+        "advance %d: set-up %lld, advance %.4f m (sigma %.4f), creep %.4f m, error %.4f m\n", k,
+        static_cast<long long>(id), a["advance"].get<double>(), sa, a["creep"].get<double>(),
+        error);
 
     if (restart && k == 10) {
       // The stale configuration (its approximate position and corridor 8.65 m behind the face)
@@ -136,12 +138,15 @@ void run_advances(bool restart) {
   const auto& t = targets["targets"][0];
   const auto& configured = site.config["targets"][0]["region"];
   const auto truth = site.sim.truth();
-  const double dn = truth["station"]["northing"].get<double>() - truth0["station"]["northing"].get<double>();
-  const double de = truth["station"]["easting"].get<double>() - truth0["station"]["easting"].get<double>();
+  const double dn =
+      truth["station"]["northing"].get<double>() - truth0["station"]["northing"].get<double>();
+  const double de =
+      truth["station"]["easting"].get<double>() - truth0["station"]["easting"].get<double>();
   EXPECT_NEAR(dn, 20 * expected.d_northing, 1e-6);
   EXPECT_NEAR(de, 20 * expected.d_easting, 1e-6);
-  EXPECT_NEAR(t["region"]["from_northing"].get<double>() - configured["from_northing"].get<double>(),
-              dn, 0.02);
+  EXPECT_NEAR(
+      t["region"]["from_northing"].get<double>() - configured["from_northing"].get<double>(), dn,
+      0.02);
   EXPECT_NEAR(t["region"]["from_easting"].get<double>() - configured["from_easting"].get<double>(),
               de, 0.02);
   EXPECT_TRUE(t["corridor"]["anchored"].get<bool>());
@@ -167,9 +172,13 @@ void run_advances(bool restart) {
   EXPECT_EQ(site.serve->stop(), 0);
 }
 
-TEST(E2EAdvance, TwentySupportAdvancesInARow) { run_advances(false); }
+TEST(E2EAdvance, TwentySupportAdvancesInARow) {
+  run_advances(false);
+}
 
-TEST(E2EAdvance, TwentySupportAdvancesWithARestartAfterTheTenth) { run_advances(true); }
+TEST(E2EAdvance, TwentySupportAdvancesWithARestartAfterTheTenth) {
+  run_advances(true);
+}
 
 }  // namespace
 }  // namespace gyrorts::e2e
