@@ -1,7 +1,7 @@
 # tests/service: unit tests of the station state machine and the configuration.
 gyrorts_add_test(service_unit_tests LABEL unit
   SOURCES state_machine_test.cpp config_test.cpp poll_grid_test.cpp node_manager_test.cpp
-          automatic_mode_test.cpp search_plan_test.cpp
+          automatic_mode_test.cpp search_plan_test.cpp face_test.cpp
   LIBS gyrorts_service)
 
 # The real station over a scripted instrument (no sockets, no simulator process).
