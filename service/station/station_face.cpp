@@ -66,7 +66,7 @@ std::vector<corridor_view> station::corridors() const {
         v.offset_easting = last_setup_->easting - it->second.easting;
       }
     }
-    if (v.anchored) v.current = placed(t);
+    if (v.anchored) v.current = placed(t).region;
     out.push_back(std::move(v));
   }
   return out;
