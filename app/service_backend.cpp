@@ -119,8 +119,10 @@ nlohmann::json service_backend::targets() {
     const auto& listed = st->config_targets();
     for (auto& v : st->corridors())
       if (std::find(listed.begin(), listed.end(), v.target) != listed.end() &&
-          !seen.contains(v.target))
-        seen.emplace(v.target, std::pair{st->id(), std::move(v)});
+          !seen.contains(v.target)) {
+        auto key = v.target;  // a copy: the pair below moves `v` (and its target) away
+        seen.emplace(std::move(key), std::pair{st->id(), std::move(v)});
+      }
   }
   nlohmann::json out = nlohmann::json::array();
   for (const auto& t : nodes_.items()->targets) {
