@@ -130,6 +130,12 @@ nlohmann::json service_backend::targets() {
     if (const auto it = seen.find(t.id); it != seen.end()) {
       const auto& [station, v] = it->second;
       j["region"] = service::region_to_json(v.current);
+      if (j.contains("expected")) {  // the first search's point moves with the corridor
+        j["expected"]["northing"] = j["expected"]["northing"].get<double>() +
+                                    v.current.from_northing - v.anchor.reference.from_northing;
+        j["expected"]["easting"] = j["expected"]["easting"].get<double>() + v.current.from_easting -
+                                   v.anchor.reference.from_easting;
+      }
       nlohmann::json corridor = {
           {"station", station},
           {"follows", t.region.follows},

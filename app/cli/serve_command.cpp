@@ -8,6 +8,7 @@
 #include "service/config/config.hpp"
 #include "service/hub/fix_hub.hpp"
 #include "service/mqtt/publisher.hpp"
+#include "service/station/face.hpp"
 #include "service/station/instrument_factory.hpp"
 #include "service/station/node_manager.hpp"
 #include "service/store/fix_writer.hpp"
@@ -386,7 +387,9 @@ int serve_command(std::span<char* const> args) {
     if (queries) {
       try {
         if (auto stored = queries->last_setup(std::string(station));
-            stored && (!best || stored->id > best->id))
+            stored && (!best || stored->id > best->id ||
+                       (stored->id == best->id &&
+                        service::face_revision(*stored) > service::face_revision(*best))))
           best = std::move(stored);
       } catch (const std::exception& e) {
         std::clog << "gyrorts serve: " << station << ": last set-up not read from the database ("

@@ -111,6 +111,23 @@ nlohmann::json region_to_json(const target_region& r) {
           {"max_height", r.max_height},       {"follows", r.follows}};
 }
 
+namespace {
+
+target_region region_of(const nlohmann::json& ref) {
+  target_region r;
+  r.from_northing = num(ref, "from_northing");
+  r.from_easting = num(ref, "from_easting");
+  r.to_northing = num(ref, "to_northing");
+  r.to_easting = num(ref, "to_easting");
+  r.half_width = num(ref, "half_width");
+  r.min_height = num(ref, "min_height");
+  r.max_height = num(ref, "max_height");
+  r.follows = ref.value("follows", std::string("station"));
+  return r;
+}
+
+}  // namespace
+
 std::map<std::string, corridor_anchor> anchors_of(const setup_record& s) {
   std::map<std::string, corridor_anchor> out;
   const auto face = face_of(s);
@@ -118,17 +135,12 @@ std::map<std::string, corridor_anchor> anchors_of(const setup_record& s) {
   if (it == face.end() || !it->is_array()) return out;
   for (const auto& c : *it) {
     if (!c.is_object() || !c.contains("target") || !c["target"].is_string()) continue;
-    const auto ref = c.value("reference", nlohmann::json::object());
     const auto at = c.value("anchor", nlohmann::json::object());
     corridor_anchor a;
-    a.reference.from_northing = num(ref, "from_northing");
-    a.reference.from_easting = num(ref, "from_easting");
-    a.reference.to_northing = num(ref, "to_northing");
-    a.reference.to_easting = num(ref, "to_easting");
-    a.reference.half_width = num(ref, "half_width");
-    a.reference.min_height = num(ref, "min_height");
-    a.reference.max_height = num(ref, "max_height");
-    a.reference.follows = ref.value("follows", std::string("station"));
+    a.reference = region_of(c.value("reference", nlohmann::json::object()));
+    a.configured = c.contains("configured") && c["configured"].is_object()
+                       ? region_of(c["configured"])
+                       : a.reference;
     a.northing = num(at, "northing");
     a.easting = num(at, "easting");
     out[c["target"].get<std::string>()] = a;
@@ -141,8 +153,25 @@ nlohmann::json anchors_to_json(const std::map<std::string, corridor_anchor>& anc
   for (const auto& [id, a] : anchors)
     out.push_back({{"target", id},
                    {"reference", region_to_json(a.reference)},
+                   {"configured", region_to_json(a.configured)},
                    {"anchor", {{"northing", a.northing}, {"easting", a.easting}}}});
   return out;
+}
+
+std::string with_corridors(const std::string& face_json,
+                           const std::map<std::string, corridor_anchor>& anchors) {
+  setup_record s;
+  s.face_json = face_json;
+  auto face = face_of(s);
+  face["revision"] = face_revision(s) + 1;
+  face["corridors"] = anchors_to_json(anchors);
+  return face.dump();
+}
+
+int face_revision(const setup_record& s) {
+  const auto face = face_of(s);
+  const auto it = face.find("revision");
+  return it != face.end() && it->is_number_integer() ? it->get<int>() : 0;
 }
 
 }  // namespace gyrorts::service

@@ -18,6 +18,9 @@ namespace gyrorts::service {
 struct corridor_anchor {
   target_region reference;
   double northing = 0.0, easting = 0.0;
+  // The configuration's corridor the reference stands for (the reference itself unless a PUT
+  // gave it): after a restart a PUT's corridor stays in force while the configuration is unchanged.
+  target_region configured;
 };
 
 // The same corridor (every field equal): a stored anchor is only taken back for the corridor it
@@ -51,5 +54,10 @@ std::optional<advance_figures> advance_of(const setup_record& s);
 nlohmann::json region_to_json(const target_region& r);
 std::map<std::string, corridor_anchor> anchors_of(const setup_record& s);
 nlohmann::json anchors_to_json(const std::map<std::string, corridor_anchor>& anchors);
+// The set-up's face JSON with its corridors given again (a PUT at that set-up) and its "revision"
+// one up; the revision (0 when absent) tells the later of two stored copies of one set-up.
+std::string with_corridors(const std::string& face_json,
+                           const std::map<std::string, corridor_anchor>& anchors);
+int face_revision(const setup_record& s);
 
 }  // namespace gyrorts::service

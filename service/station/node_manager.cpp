@@ -17,17 +17,23 @@ node_manager::node_manager(asio::any_io_executor executor, service_config config
       config_(std::move(config)),
       make_instrument_(std::move(make_instrument)),
       sinks_(std::move(sinks)) {
-  items_ = std::make_shared<const catalogue>(catalogue{config_.control_points, config_.targets});
+  std::vector<std::optional<setup_record>> restored;
+  catalogue items{config_.control_points, config_.targets, {}};
   for (const auto& sc : config_.stations) {
+    restored.push_back(sinks_.last_setup ? sinks_.last_setup(sc.id) : std::nullopt);
+    if (restored.back()) take_back_corridors(items, *restored.back());
+  }
+  items_ = std::make_shared<const catalogue>(std::move(items));
+  for (std::size_t i = 0; i < config_.stations.size(); ++i) {
+    const auto& sc = config_.stations[i];
     station_sinks ss{sinks_.on_fix, sinks_.on_event, sinks_.on_setup};
     const std::int64_t next_seq = (sinks_.last_seq ? sinks_.last_seq(sc.id) : 0) + 1;
     const std::int64_t next_setup = (sinks_.last_setup_id ? sinks_.last_setup_id(sc.id) : 0) + 1;
-    auto restored = sinks_.last_setup ? sinks_.last_setup(sc.id) : std::nullopt;
     auto strand = asio::make_strand(executor_);
     auto instrument = make_instrument_(strand, sc);
     stations_.push_back(std::make_shared<station>(
         std::move(strand), sc, site_model::make(config_.site, sc), items_, std::move(instrument),
-        ss, next_seq, next_setup, std::move(restored)));
+        ss, next_seq, next_setup, std::move(restored[i])));
   }
 }
 
@@ -95,6 +101,10 @@ result<void> node_manager::replace_targets(std::vector<target_config> list) {
   if (!used) return used;
   auto next = std::make_shared<catalogue>(*items());
   next->targets = std::move(list);
+  next->configured.clear();
+  for (const auto& t : next->targets)
+    for (const auto& c : config_.targets)
+      if (c.id == t.id && !same_region(c.region, t.region)) next->configured[t.id] = c.region;
   // The corridors given are where the face is now: each is anchored at the current set-up.
   replace(std::move(next), true);
   return {};

@@ -44,9 +44,18 @@ struct station_sinks {
 struct catalogue {
   std::vector<control_point_config> control_points;
   std::vector<target_config> targets;
+  // The configuration's corridor of each target whose corridor a PUT changed.
+  std::map<std::string, target_region> configured;
   const control_point_config* control_point(std::string_view id) const;
   const target_config* target(std::string_view id) const;
+  // The configuration's corridor of `t` (its own unless a PUT changed it).
+  const target_region& configured_region(const target_config& t) const;
 };
+
+// At start, before the stations are made: each corridor a PUT gave, stored with the station's last
+// set-up, replaces the configuration's while the configuration still gives the corridor it replaced
+// (station_face.cpp).
+void take_back_corridors(catalogue& items, const setup_record& last);
 
 // Reductions and convergence at the site, computed once from the configuration.
 struct site_model {

@@ -1,9 +1,29 @@
 // station_face.cpp: the station's part of the advancing face: moved corridors, anchors, advances.
 #include "service/station/station.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gyrorts::service {
+
+const target_region& catalogue::configured_region(const target_config& t) const {
+  const auto it = configured.find(t.id);
+  return it != configured.end() ? it->second : t.region;
+}
+
+void take_back_corridors(catalogue& items, const setup_record& last) {
+  for (const auto& [target_id, anchor] : anchors_of(last)) {
+    const std::string& id = target_id;  // (a structured binding is not captured in C++20)
+    auto it = std::find_if(items.targets.begin(), items.targets.end(),
+                           [&](const target_config& t) { return t.id == id; });
+    if (it == items.targets.end() || items.configured.contains(id)) continue;
+    if (!same_region(anchor.reference, anchor.configured) &&
+        same_region(anchor.configured, it->region)) {
+      items.configured[id] = it->region;
+      it->region = anchor.reference;
+    }
+  }
+}
 
 void station::restore(const setup_record& last) {
   // The next set-up starts from the last one, not from the configured guess.
@@ -21,15 +41,26 @@ void station::restore(const setup_record& last) {
 }
 
 void station::replace_catalogue(std::shared_ptr<const catalogue> items, bool reanchor) {
+  std::optional<setup_record> restamped;
   if (reanchor) {
     std::lock_guard lock(face_mutex_);
     anchors_.clear();
-    if (last_setup_)
+    if (last_setup_) {
       for (const auto& t : items->targets)
-        anchors_[t.id] = corridor_anchor{t.region, last_setup_->northing, last_setup_->easting};
+        anchors_[t.id] = corridor_anchor{t.region, last_setup_->northing, last_setup_->easting,
+                                         items->configured_region(t)};
+      // Stored at once with the current set-up (a later copy of it), not only at the next one.
+      last_setup_->face_json = with_corridors(last_setup_->face_json, anchors_);
+      restamped = last_setup_;
+    }
   }
-  std::lock_guard lock(view_mutex_);
-  items_ = std::move(items);
+  {
+    std::lock_guard lock(view_mutex_);
+    items_ = std::move(items);
+    if (restamped && view_.setup && view_.setup->id == restamped->id)
+      view_.setup->face_json = restamped->face_json;
+  }
+  if (restamped && sinks_.on_setup) sinks_.on_setup(*restamped);
 }
 
 target_config station::placed(const target_config& target) const {
@@ -90,7 +121,8 @@ std::string station::face_at_setup(const setup_record& record) {
   for (const auto& t : cat->targets) {
     const auto it = anchors_.find(t.id);
     if (it == anchors_.end() || !same_region(it->second.reference, t.region))
-      anchors_[t.id] = corridor_anchor{t.region, record.northing, record.easting};
+      anchors_[t.id] =
+          corridor_anchor{t.region, record.northing, record.easting, cat->configured_region(t)};
   }
   face["corridors"] = anchors_to_json(anchors_);
   last_setup_ = record;

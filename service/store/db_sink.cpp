@@ -268,7 +268,10 @@ db_sink::db_sink(pqxx::connection& c, int srid) : c_(c) {
       " gyro_constant, covariance, method, residuals, sigma0, quality, face) VALUES ($1, $2, " +
           micros_to_timestamptz("$3::bigint") +
           ", $4, $5, $6, $7, $8, $9, $10::float8[], $11, $12::jsonb, $13, $14, $15::jsonb)"
-          " ON CONFLICT (station, id) DO NOTHING");
+          // A later copy of a set-up (its corridors given again) replaces the face it stored.
+          " ON CONFLICT (station, id) DO UPDATE SET face = EXCLUDED.face"
+          " WHERE coalesce((EXCLUDED.face->>'revision')::int, 0)"
+          " > coalesce((setups.face->>'revision')::int, 0)");
 }
 
 batch_result db_sink::write(std::span<const service::fix> fixes,

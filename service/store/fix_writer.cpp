@@ -416,7 +416,7 @@ std::optional<service::setup_record> fix_writer::pending_setup(const std::string
   auto best = journal_.last_setup(station);
   const std::lock_guard lk(m_);
   for (const auto& s : queue_.setups)
-    if (s.station == station && (!best || s.id > best->id)) best = s;
+    if (s.station == station && (!best || s.id >= best->id)) best = s;  // queued after journalled
   return best;
 }
 

@@ -118,7 +118,7 @@ void journal::note_entry_locked(const journal_entry& entry) {
     note_seqs_locked({f, 1});
   } else if (const auto* s = std::get_if<service::setup_record>(&entry)) {
     auto [it, inserted] = last_setup_.try_emplace(s->station, *s);
-    if (!inserted && s->id > it->second.id) it->second = *s;
+    if (!inserted && s->id >= it->second.id) it->second = *s;  // a later copy of one set-up wins
   }
 }
 

@@ -75,8 +75,11 @@ std::pair<double, std::size_t> setup_error(single_site& site, std::int64_t id) {
 void run_advances(bool restart) {
   site_options o;
   o.static_target = true;  // the shearer stands in sight; it and its path advance with the face
+  // The gyro run (300 s of scene time) and the levelling in well under a second each: the test
+  // is about the face, not the waits. The scene's advance and noise are the demo's.
+  o.scene = {{"time_scale", 1000.0}};
   single_site site(o);
-  const auto scene = demo_scene(o.rate_hz, true);
+  const auto scene = scene_of(o);
   const auto expected = scene_advance(scene, site.config);
   ASSERT_TRUE(site.flowing(20, seconds(150))) << "never started tracking";
   auto before = setups_of(site);
@@ -84,6 +87,7 @@ void run_advances(bool restart) {
   const auto first = before.back();
   const auto truth0 = site.sim.truth();
   double worst_error = 0.0, worst_ratio = 0.0;
+  json anchor_setup = first;  // where the corridor in force was given
   for (int k = 1; k <= 20; ++k) {
     const auto known = setups_of(site).size();
     ASSERT_EQ(site.sim.control("/station/advance"), 200) << "advance " << k;
@@ -114,13 +118,32 @@ void run_advances(bool restart) {
         error);
 
     if (restart && k == 10) {
+      // An operator PUTs the corridors as GET /targets shows them (where the face is now): they
+      // are anchored at this set-up and stored with it at once.
+      auto listed = http_get(site.serve->port, "/api/v1/targets", viewer_token).doc();
+      json put = json::array();
+      for (auto t : listed["targets"]) {
+        t.erase("corridor");
+        put.push_back(std::move(t));
+      }
+      const auto given = put[0]["region"];
+      const auto answer =
+          http_call(site.serve->port, "PUT", "/api/v1/targets", operator_token, put.dump());
+      ASSERT_EQ(answer.status, 200) << answer.body;
+      anchor_setup = setup;
       // The stale configuration (its approximate position and corridor 8.65 m behind the face)
       // is all the restarted service has, besides what it stored.
-      ASSERT_EQ(site.serve->stop(), 0);
       const auto stored = setups_of(site).size();
+      ASSERT_EQ(site.serve->stop(), 0);
       site.start();
       const auto again = next_setup_tracked(site, stored, 10);
       ASSERT_TRUE(again.is_object()) << "no set-up tracked after the restart";
+      // The PUT's corridor, taken back from the stored set-up, not the configuration's.
+      auto after = http_get(site.serve->port, "/api/v1/targets", viewer_token).doc();
+      const auto& c = after["targets"][0]["corridor"];
+      EXPECT_TRUE(c["anchored"].get<bool>());
+      EXPECT_EQ(c["reference"], given);
+      EXPECT_NEAR(c["anchor"]["northing"].get<double>(), setup["northing"].get<double>(), 1e-6);
       const auto& b = again["face"]["advance"];
       ASSERT_TRUE(b.is_object());
       EXPECT_FALSE(b["moved"].get<bool>());
@@ -150,8 +173,8 @@ void run_advances(bool restart) {
   EXPECT_NEAR(t["region"]["from_easting"].get<double>() - configured["from_easting"].get<double>(),
               de, 0.02);
   EXPECT_TRUE(t["corridor"]["anchored"].get<bool>());
-  EXPECT_NEAR(t["corridor"]["anchor"]["northing"].get<double>(), first["northing"].get<double>(),
-              1e-6);
+  EXPECT_NEAR(t["corridor"]["anchor"]["northing"].get<double>(),
+              anchor_setup["northing"].get<double>(), 1e-6);
 
   // GET /advances: one row per set-up after the first, and the day's sum.
   auto adv = http_get(site.serve->port, "/api/v1/advances?station=" + site.station, viewer_token);

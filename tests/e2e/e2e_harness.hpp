@@ -254,10 +254,17 @@ struct site_options {
   bool static_target = false;
   json api = json::object();
   json database = json::object();
-  json site = json::object();  // merged into the config's site block
+  json site = json::object();   // merged into the config's site block
+  json scene = json::object();  // merged into the scene's top level (e.g. time_scale)
   std::map<std::string, std::string> serve_env;
   std::string url = db_url();
 };
+
+inline json scene_of(const site_options& o) {
+  auto scene = demo_scene(o.rate_hz, o.static_target);
+  if (o.scene.is_object()) scene.update(o.scene);
+  return scene;
+}
 
 class single_site {
  public:
@@ -265,7 +272,7 @@ class single_site {
       : options(std::move(o)),
         station(unique_id("st")),
         target(unique_id("tg")),
-        sim(dir, "sim", demo_scene(options.rate_hz, options.static_target)),
+        sim(dir, "sim", scene_of(options)),
         config(demo_config(dir, {{station, sim.geocom_port}}, target, options.rate_hz, options.api,
                            options.database, options.site)) {
     start();

@@ -1,5 +1,6 @@
 // face_test.cpp: moved corridors and the advance and creep between two set-ups, by hand.
 #include "service/station/face.hpp"
+#include "service/station/station.hpp"
 
 #include <gtest/gtest.h>
 
@@ -59,7 +60,8 @@ TEST(Face, FiguresAndAnchorsRoundTripThroughTheSetupsJson) {
   a.creep = -0.02;
   a.sigma_advance = 0.002;
   std::map<std::string, corridor_anchor> anchors;
-  anchors["shearer-1"] = {{1.0, 2.0, 3.0, 4.0, 5.0, -6.0, 7.0, "station"}, 8.0, 9.0};
+  const target_region r{1.0, 2.0, 3.0, 4.0, 5.0, -6.0, 7.0, "station"};
+  anchors["shearer-1"] = {r, 8.0, 9.0, r};
   s.face_json =
       nlohmann::json{{"advance", advance_to_json(a)}, {"corridors", anchors_to_json(anchors)}}
           .dump();
@@ -74,6 +76,39 @@ TEST(Face, FiguresAndAnchorsRoundTripThroughTheSetupsJson) {
   EXPECT_TRUE(same_region(got.at("shearer-1").reference, anchors["shearer-1"].reference));
   EXPECT_EQ(got.at("shearer-1").easting, 9.0);
   EXPECT_FALSE(advance_of(setup_record{}));
+}
+
+TEST(Face, APutsCorridorIsStoredAgainAndTakenBackWhileTheConfigurationStands) {
+  const target_region configured{1.0, 2.0, 3.0, 4.0, 5.0, -6.0, 7.0, "station"};
+  const target_region given{1.5, 2.5, 3.5, 4.5, 5.0, -6.0, 7.0, "station"};
+  std::map<std::string, corridor_anchor> anchors;
+  anchors["shearer-1"] = {given, 8.0, 9.0, configured};
+  setup_record s;
+  s.face_json = R"({"advance": {"advance": 0.8}})";
+  EXPECT_EQ(face_revision(s), 0);
+  s.face_json = with_corridors(s.face_json, anchors);
+  EXPECT_EQ(face_revision(s), 1);
+  ASSERT_TRUE(advance_of(s));
+  EXPECT_DOUBLE_EQ(advance_of(s)->advance, 0.8);  // the set-up's advance is kept
+  setup_record again = s;
+  again.face_json = with_corridors(s.face_json, anchors);
+  EXPECT_EQ(face_revision(again), 2);
+
+  target_config t;
+  t.id = "shearer-1";
+  t.region = configured;
+  catalogue items;
+  items.targets = {t};
+  take_back_corridors(items, s);
+  EXPECT_TRUE(same_region(items.targets[0].region, given));
+  EXPECT_TRUE(same_region(items.configured_region(items.targets[0]), configured));
+  // The configuration edited since: its corridor stands.
+  catalogue edited;
+  t.region.half_width = 4.0;
+  edited.targets = {t};
+  take_back_corridors(edited, s);
+  EXPECT_TRUE(same_region(edited.targets[0].region, t.region));
+  EXPECT_TRUE(edited.configured.empty());
 }
 
 }  // namespace
