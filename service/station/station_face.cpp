@@ -126,7 +126,8 @@ std::string station::face_at_setup(const setup_record& record) {
   }
   face["corridors"] = anchors_to_json(anchors_);
   last_setup_ = record;
-  return face.dump();
+  last_setup_->face_json = face.dump();  // as stored (a PUT stores a later copy of it)
+  return last_setup_->face_json;
 }
 
 }  // namespace gyrorts::service

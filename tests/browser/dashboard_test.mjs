@@ -251,15 +251,15 @@ try {
   const drawnBefore = Number(await corridor.getAttribute('data-from-northing'));
   const advanced = await fetch(`${system.simControl}/station/advance`, {method: 'POST', body: '{}'});
   check('the simulator advances the support', advanced.status === 200, String(advanced.status));
-  const moved = await until('the corridor moved in GET /targets', async () => {
+  const movedRegion = await until('the corridor moved in GET /targets', async () => {
     const t = (await call(system.base, 'GET', '/api/v1/targets', OPERATOR)).body.targets[0];
     return Math.abs(t.region.from_northing - drawnBefore) > 0.1 ? t.region : null;
   }, {timeoutMs: 90000, everyMs: 500});
   await until('the page drawing the moved corridor', async () =>
-    Math.abs(Number(await corridor.getAttribute('data-from-northing')) - moved.from_northing) <
+    Math.abs(Number(await corridor.getAttribute('data-from-northing')) - movedRegion.from_northing) <
         1e-6, {timeoutMs: 15000});
   check('the dashboard draws the moved corridor', true,
-        `from_northing ${drawnBefore.toFixed(3)} -> ${moved.from_northing.toFixed(3)}`);
+        `from_northing ${drawnBefore.toFixed(3)} -> ${movedRegion.from_northing.toFixed(3)}`);
 
   check('no script errors on the page', pageErrors.length === 0, pageErrors.join('; '));
 } catch (e) {
