@@ -26,6 +26,11 @@ struct setup_record {
   // The face at this set-up, JSON object text (service/station/face.hpp): the displacement from
   // the previous set-up (advance and creep) and the corridors' anchors; "{}" when none.
   std::string face_json = "{}";
+  // What the set-up used: the stored version of the control point list (0: not known, no
+  // database) and the gyro calibration whose constant it took (0: the configured
+  // gyro_constant_arcsec).
+  std::int64_t control_points_version = 0;
+  std::int64_t gyro_calibration = 0;
 };
 
 }  // namespace gyrorts::service

@@ -17,13 +17,15 @@ node_manager::node_manager(asio::any_io_executor executor, service_config config
       config_(std::move(config)),
       make_instrument_(std::move(make_instrument)),
       sinks_(std::move(sinks)) {
+  auto items = std::make_shared<catalogue>();
+  items->control_points = config_.control_points;
+  items->targets = config_.targets;
+  items_ = std::move(items);
+  // Each station's last set-up: the approximate position of its next one, and its corridors'
+  // anchors (a corridor a PUT gave is the stored targets' version, served at start).
   std::vector<std::optional<setup_record>> restored;
-  catalogue items{config_.control_points, config_.targets, {}};
-  for (const auto& sc : config_.stations) {
+  for (const auto& sc : config_.stations)
     restored.push_back(sinks_.last_setup ? sinks_.last_setup(sc.id) : std::nullopt);
-    if (restored.back()) take_back_corridors(items, *restored.back());
-  }
-  items_ = std::make_shared<const catalogue>(std::move(items));
   for (std::size_t i = 0; i < config_.stations.size(); ++i) {
     const auto& sc = config_.stations[i];
     station_sinks ss{sinks_.on_fix, sinks_.on_event, sinks_.on_setup};
@@ -83,24 +85,34 @@ result<void> every_used_id_in(const std::vector<station_config>& stations,
 
 }  // namespace
 
-result<void> node_manager::replace_control_points(std::vector<control_point_config> list) {
-  auto used = every_used_id_in(
+result<void> node_manager::check_control_points(
+    const std::vector<control_point_config>& list) const {
+  return every_used_id_in(
       config_.stations, list,
       [](const station_config& s) -> const auto& { return s.control_points; }, "control point");
-  if (!used) return used;
+}
+
+result<void> node_manager::check_targets(const std::vector<target_config>& list) const {
+  return every_used_id_in(
+      config_.stations, list, [](const station_config& s) -> const auto& { return s.targets; },
+      "target");
+}
+
+result<void> node_manager::replace_control_points(std::vector<control_point_config> list,
+                                                  std::int64_t version) {
+  if (auto used = check_control_points(list); !used) return used;
   auto next = std::make_shared<catalogue>(*items());
   next->control_points = std::move(list);
+  next->control_points_version = version;
   replace(std::move(next));
   return {};
 }
 
-result<void> node_manager::replace_targets(std::vector<target_config> list) {
-  auto used = every_used_id_in(
-      config_.stations, list, [](const station_config& s) -> const auto& { return s.targets; },
-      "target");
-  if (!used) return used;
+result<void> node_manager::replace_targets(std::vector<target_config> list, std::int64_t version) {
+  if (auto used = check_targets(list); !used) return used;
   auto next = std::make_shared<catalogue>(*items());
   next->targets = std::move(list);
+  next->targets_version = version;
   next->configured.clear();
   for (const auto& t : next->targets)
     for (const auto& c : config_.targets)
@@ -108,6 +120,14 @@ result<void> node_manager::replace_targets(std::vector<target_config> list) {
   // The corridors given are where the face is now: each is anchored at the current set-up.
   replace(std::move(next), true);
   return {};
+}
+
+void node_manager::set_list_versions(std::int64_t control_points_version,
+                                     std::int64_t targets_version) {
+  auto next = std::make_shared<catalogue>(*items());
+  next->control_points_version = control_points_version;
+  next->targets_version = targets_version;
+  replace(std::move(next));
 }
 
 }  // namespace gyrorts::service

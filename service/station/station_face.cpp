@@ -11,20 +11,6 @@ const target_region& catalogue::configured_region(const target_config& t) const 
   return it != configured.end() ? it->second : t.region;
 }
 
-void take_back_corridors(catalogue& items, const setup_record& last) {
-  for (const auto& [target_id, anchor] : anchors_of(last)) {
-    const std::string& id = target_id;  // (a structured binding is not captured in C++20)
-    auto it = std::find_if(items.targets.begin(), items.targets.end(),
-                           [&](const target_config& t) { return t.id == id; });
-    if (it == items.targets.end() || items.configured.contains(id)) continue;
-    if (!same_region(anchor.reference, anchor.configured) &&
-        same_region(anchor.configured, it->region)) {
-      items.configured[id] = it->region;
-      it->region = anchor.reference;
-    }
-  }
-}
-
 void station::restore(const setup_record& last) {
   // The next set-up starts from the last one, not from the configured guess.
   config_.approx_northing = last.northing;

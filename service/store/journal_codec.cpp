@@ -181,6 +181,12 @@ std::optional<journal_entry> decode_setup(reader& r, bool with_face) {
   s.sigma0 = r.f64();
   s.quality = r.str();
   if (with_face) s.face_json = r.str();
+  // What the set-up used: a setup_face record always has it; a setup record journalled before
+  // these two fields existed ends here.
+  if (with_face || !r.at_end()) {
+    s.control_points_version = r.i64();
+    s.gyro_calibration = r.i64();
+  }
   if (!r.ok()) return std::nullopt;
   return journal_entry(std::move(s));
 }
@@ -263,6 +269,8 @@ void encode_record(const service::setup_record& s, std::string& out) {
     put_f64(out, s.sigma0);
     put_str(out, s.quality);
     put_str(out, s.face_json);
+    put_i64(out, s.control_points_version);
+    put_i64(out, s.gyro_calibration);
   });
 }
 

@@ -191,8 +191,8 @@ namespace {
 const std::string setup_columns =
     "SELECT station, id, " + timestamptz_to_micros("t") +
     ", northing, easting, height, omega, convergence, gyro_constant,"
-    " array_to_string(covariance, ','), method, residuals::text, sigma0, quality, face::text"
-    " FROM setups";
+    " array_to_string(covariance, ','), method, residuals::text, sigma0, quality, face::text,"
+    " coalesce(control_points_version, 0), coalesce(gyro_calibration, 0) FROM setups";
 
 service::setup_record setup_of(const pqxx::row& r) {
   service::setup_record s;
@@ -211,6 +211,8 @@ service::setup_record setup_of(const pqxx::row& r) {
   s.sigma0 = num(r[12]);
   s.quality = r[13].as<std::string>();
   s.face_json = r[14].as<std::string>();
+  s.control_points_version = r[15].as<std::int64_t>();
+  s.gyro_calibration = r[16].as<std::int64_t>();
   return s;
 }
 

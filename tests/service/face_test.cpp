@@ -78,7 +78,7 @@ TEST(Face, FiguresAndAnchorsRoundTripThroughTheSetupsJson) {
   EXPECT_FALSE(advance_of(setup_record{}));
 }
 
-TEST(Face, APutsCorridorIsStoredAgainAndTakenBackWhileTheConfigurationStands) {
+TEST(Face, APutsCorridorIsStoredAgainAsALaterRevision) {
   const target_region configured{1.0, 2.0, 3.0, 4.0, 5.0, -6.0, 7.0, "station"};
   const target_region given{1.5, 2.5, 3.5, 4.5, 5.0, -6.0, 7.0, "station"};
   std::map<std::string, corridor_anchor> anchors;
@@ -93,22 +93,6 @@ TEST(Face, APutsCorridorIsStoredAgainAndTakenBackWhileTheConfigurationStands) {
   setup_record again = s;
   again.face_json = with_corridors(s.face_json, anchors);
   EXPECT_EQ(face_revision(again), 2);
-
-  target_config t;
-  t.id = "shearer-1";
-  t.region = configured;
-  catalogue items;
-  items.targets = {t};
-  take_back_corridors(items, s);
-  EXPECT_TRUE(same_region(items.targets[0].region, given));
-  EXPECT_TRUE(same_region(items.configured_region(items.targets[0]), configured));
-  // The configuration edited since: its corridor stands.
-  catalogue edited;
-  t.region.half_width = 4.0;
-  edited.targets = {t};
-  take_back_corridors(edited, s);
-  EXPECT_TRUE(same_region(edited.targets[0].region, t.region));
-  EXPECT_TRUE(edited.configured.empty());
 }
 
 }  // namespace

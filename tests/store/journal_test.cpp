@@ -72,6 +72,7 @@ TEST(JournalCodec, RoundTripsEveryKind) {
   const auto& s2 = std::get<service::setup_record>(r3->entry);
   expect_same_but_residuals(s2, s);
   EXPECT_EQ(s2.residuals_json, s.residuals_json);
+  EXPECT_EQ(s2.face_json, s.face_json);
   rest.remove_prefix(r3->size);
   EXPECT_TRUE(rest.empty());
 }
@@ -108,6 +109,62 @@ TEST(JournalCodec, FixesOfEarlierReleasesAreReadWithoutGeodeticPosition) {
     bad[4 + i] = static_cast<char>((service::store::crc32(cut) >> (8 * i)) & 0xFFu);
   }
   EXPECT_FALSE(service::store::decode_record(bad + cut));
+}
+
+// A record of `type` around `body` (the type byte is set here): length, CRC-32, body.
+std::string framed(service::store::record_type type, std::string body) {
+  body[0] = static_cast<char>(type);
+  std::string out(8, '\0');
+  const auto put = [&out](std::size_t at, std::uint32_t v) {
+    for (std::size_t i = 0; i < 4; ++i) out[at + i] = static_cast<char>((v >> (8 * i)) & 0xFFu);
+  };
+  put(0, static_cast<std::uint32_t>(body.size()));
+  put(4, service::store::crc32(body));
+  return out + body;
+}
+
+TEST(JournalCodec, SetUpsOfEarlierReleasesAreRead) {
+  // This release writes type 5: type 3's payload through `quality`, the face (u32 length and
+  // bytes), then the control point version and the gyro calibration (i64 each). Earlier releases
+  // wrote type 3 without the face: first without the two numbers, later with them.
+  const auto s = make_setup("st-1", 3);
+  std::string current;
+  service::store::encode_record(s, current);
+  ASSERT_EQ(static_cast<std::uint8_t>(current[8]),
+            static_cast<std::uint8_t>(service::store::record_type::setup_face));
+  const std::string body = current.substr(8);
+  const std::size_t numbers = 16;
+  const std::size_t face = 4 + s.face_json.size();
+  const std::string through_quality = body.substr(0, body.size() - numbers - face);
+  const std::string two_numbers = body.substr(body.size() - numbers);
+
+  const auto oldest = framed(service::store::record_type::setup, through_quality);
+  const auto a = service::store::decode_record(oldest);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->size, oldest.size());
+  auto expected = s;
+  expected.face_json = "{}";
+  expected.control_points_version = 0;  // not known
+  expected.gyro_calibration = 0;        // the configured constant
+  const auto& got_a = std::get<service::setup_record>(a->entry);
+  expect_same_but_residuals(got_a, expected);
+  EXPECT_EQ(got_a.residuals_json, s.residuals_json);
+  EXPECT_EQ(got_a.face_json, "{}");
+
+  const auto later = framed(service::store::record_type::setup, through_quality + two_numbers);
+  const auto b = service::store::decode_record(later);
+  ASSERT_TRUE(b);
+  expected.control_points_version = s.control_points_version;
+  expected.gyro_calibration = s.gyro_calibration;
+  expect_same_but_residuals(std::get<service::setup_record>(b->entry), expected);
+  EXPECT_EQ(std::get<service::setup_record>(b->entry).face_json, "{}");
+
+  // A type 5 record is always whole: without its two numbers it is refused.
+  EXPECT_FALSE(service::store::decode_record(
+      framed(service::store::record_type::setup_face, body.substr(0, body.size() - numbers))));
+  // A type 3 record with one of the two numbers only is refused.
+  EXPECT_FALSE(service::store::decode_record(
+      framed(service::store::record_type::setup, through_quality + two_numbers.substr(0, 8))));
 }
 
 TEST(JournalCodec, EveryTruncationAndEveryFlippedByteIsRejected) {
