@@ -249,6 +249,15 @@ try {
   // station) is drawn where GET /targets puts it, moved from where the page first drew it.
   const corridor = page.locator('#plan .region[data-target]').first();
   const drawnBefore = Number(await corridor.getAttribute('data-from-northing'));
+  // The operator stopped the automatic mode above; back in it, the station tracks, sees the
+  // support move (a tilt jump) and sets up again by itself.
+  const resumed = await call(
+      system.base, 'POST', `/api/v1/stations/${STATION}/commands`, OPERATOR, {command: 'auto'});
+  check('automatic mode again', resumed.status === 200, JSON.stringify(resumed.body));
+  await until('tracking again', async () => {
+    const s = (await call(system.base, 'GET', `/api/v1/stations/${STATION}`, OPERATOR)).body;
+    return s.state === 'tracking' ? s : null;
+  }, {timeoutMs: 60000, everyMs: 250});
   const advanced = await fetch(`${system.simControl}/station/advance`, {method: 'POST', body: '{}'});
   check('the simulator advances the support', advanced.status === 200, String(advanced.status));
   const movedRegion = await until('the corridor moved in GET /targets', async () => {
