@@ -21,6 +21,7 @@ reply put_targets(request_context& ctx);
 reply control_point_history(request_context& ctx);
 reply target_history(request_context& ctx);
 reply setups(request_context& ctx);
+reply advances(request_context& ctx);
 reply tracks(request_context& ctx);
 reply analysis(request_context& ctx);
 // calibration_handlers.cpp

@@ -38,6 +38,7 @@ std::span<const route> routes() {
       route{http::verb::get, "/targets/history", access::read, "listTargetVersions",
             handlers::target_history},
       route{http::verb::get, "/setups", access::read, "listSetups", handlers::setups},
+      route{http::verb::get, "/advances", access::read, "listAdvances", handlers::advances},
       route{http::verb::get, "/tracks", access::read, "getTracks", handlers::tracks},
       route{http::verb::get, "/analysis", access::read, "getAnalysis", handlers::analysis},
       route{http::verb::get, "/passes", access::read, "getPasses", handlers::passes},

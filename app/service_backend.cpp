@@ -11,7 +11,9 @@
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/use_awaitable.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace gyrorts::app {
 
@@ -118,8 +120,42 @@ nlohmann::json service_backend::control_points() {
 }
 
 nlohmann::json service_backend::targets() {
+  // Each target's corridor as the first station that tracks it sees it: `region` where the face
+  // is now, `corridor` the reference, its anchor and the offset (docs/configuration.md).
+  std::map<std::string, std::pair<std::string, service::corridor_view>> seen;
+  for (const auto& st : nodes_.stations()) {
+    const auto& listed = st->config_targets();
+    for (auto& v : st->corridors())
+      if (std::find(listed.begin(), listed.end(), v.target) != listed.end() &&
+          !seen.contains(v.target)) {
+        auto key = v.target;  // a copy: the pair below moves `v` (and its target) away
+        seen.emplace(std::move(key), std::pair{st->id(), std::move(v)});
+      }
+  }
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& t : nodes_.items()->targets) out.push_back(service::to_json(t));
+  for (const auto& t : nodes_.items()->targets) {
+    auto j = service::to_json(t);
+    if (const auto it = seen.find(t.id); it != seen.end()) {
+      const auto& [station, v] = it->second;
+      j["region"] = service::region_to_json(v.current);
+      if (j.contains("expected")) {  // the first search's point moves with the corridor
+        j["expected"]["northing"] = j["expected"]["northing"].get<double>() +
+                                    v.current.from_northing - v.anchor.reference.from_northing;
+        j["expected"]["easting"] = j["expected"]["easting"].get<double>() + v.current.from_easting -
+                                   v.anchor.reference.from_easting;
+      }
+      nlohmann::json corridor = {
+          {"station", station},
+          {"follows", t.region.follows},
+          {"anchored", v.anchored},
+          {"reference", service::region_to_json(v.anchor.reference)},
+          {"offset", {{"northing", v.offset_northing}, {"easting", v.offset_easting}}}};
+      if (v.anchored)
+        corridor["anchor"] = {{"northing", v.anchor.northing}, {"easting", v.anchor.easting}};
+      j["corridor"] = std::move(corridor);
+    }
+    out.push_back(std::move(j));
+  }
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include "service/config/config.hpp"
 #include "service/hub/fix_hub.hpp"
 #include "service/mqtt/publisher.hpp"
+#include "service/station/face.hpp"
 #include "service/station/instrument_factory.hpp"
 #include "service/station/node_manager.hpp"
 #include "service/store/fix_writer.hpp"
@@ -412,6 +413,24 @@ int serve_command(std::span<char* const> args) {
   };
   sinks.last_setup_id = [&](std::string_view station) {
     return writer.max_setup_id(std::string(station));
+  };
+  // Where each station's last set-up left it (and its corridors' anchors): the database's last,
+  // or the journal's and the queue's when newer (the database down, or behind).
+  sinks.last_setup = [&](std::string_view station) -> std::optional<service::setup_record> {
+    auto best = writer.pending_setup(std::string(station));
+    if (queries) {
+      try {
+        if (auto stored = queries->last_setup(std::string(station));
+            stored && (!best || stored->id > best->id ||
+                       (stored->id == best->id &&
+                        service::face_revision(*stored) > service::face_revision(*best))))
+          best = std::move(stored);
+      } catch (const std::exception& e) {
+        std::clog << "gyrorts serve: " << station << ": last set-up not read from the database ("
+                  << e.what() << "); the journal's is used\n";
+      }
+    }
+    return best;
   };
   app::store_queries sq;
   if (!config.database.url.empty())

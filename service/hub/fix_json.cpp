@@ -187,6 +187,9 @@ nlohmann::json setup_to_json(const setup_record& setup) {
     residuals = nlohmann::json::parse(setup.residuals_json, nullptr, false);
     if (residuals.is_discarded()) residuals = nlohmann::json::array();
   }
+  auto face =
+      nlohmann::json::parse(setup.face_json.empty() ? "{}" : setup.face_json, nullptr, false);
+  if (face.is_discarded()) face = nlohmann::json::object();
   return {
       {"id", setup.id},
       {"station", setup.station},
@@ -207,6 +210,7 @@ nlohmann::json setup_to_json(const setup_record& setup) {
       {"residuals", std::move(residuals)},
       {"sigma0", setup.sigma0},
       {"quality", setup.quality},
+      {"face", std::move(face)},
       // What it used: the control point list's stored version (null: not known) and the gyro
       // calibration (null: the configured gyro_constant_arcsec).
       {"control_points_version", setup.control_points_version > 0

@@ -21,7 +21,13 @@ node_manager::node_manager(asio::any_io_executor executor, service_config config
   items->control_points = config_.control_points;
   items->targets = config_.targets;
   items_ = std::move(items);
-  for (const auto& sc : config_.stations) {
+  // Each station's last set-up: the approximate position of its next one, and its corridors'
+  // anchors (a corridor a PUT gave is the stored targets' version, served at start).
+  std::vector<std::optional<setup_record>> restored;
+  for (const auto& sc : config_.stations)
+    restored.push_back(sinks_.last_setup ? sinks_.last_setup(sc.id) : std::nullopt);
+  for (std::size_t i = 0; i < config_.stations.size(); ++i) {
+    const auto& sc = config_.stations[i];
     station_sinks ss;
     ss.on_fix = sinks_.on_fix;
     ss.on_event = sinks_.on_event;
@@ -32,9 +38,9 @@ node_manager::node_manager(asio::any_io_executor executor, service_config config
     const std::int64_t next_setup = (sinks_.last_setup_id ? sinks_.last_setup_id(sc.id) : 0) + 1;
     auto strand = asio::make_strand(executor_);
     auto instrument = make_instrument_(strand, sc);
-    stations_.push_back(std::make_shared<station>(std::move(strand), sc,
-                                                  site_model::make(config_.site, sc), items_,
-                                                  std::move(instrument), ss, next_seq, next_setup));
+    stations_.push_back(std::make_shared<station>(
+        std::move(strand), sc, site_model::make(config_.site, sc), items_, std::move(instrument),
+        ss, next_seq, next_setup, std::move(restored[i])));
   }
 }
 
@@ -57,12 +63,12 @@ std::shared_ptr<const catalogue> node_manager::items() const {
   return items_;
 }
 
-void node_manager::replace(std::shared_ptr<const catalogue> next) {
+void node_manager::replace(std::shared_ptr<const catalogue> next, bool reanchor) {
   {
     std::lock_guard lock(mutex_);
     items_ = next;
   }
-  for (const auto& s : stations_) s->replace_catalogue(next);
+  for (const auto& s : stations_) s->replace_catalogue(next, reanchor);
 }
 
 namespace {
@@ -112,7 +118,12 @@ result<void> node_manager::replace_targets(std::vector<target_config> list, std:
   auto next = std::make_shared<catalogue>(*items());
   next->targets = std::move(list);
   next->targets_version = version;
-  replace(std::move(next));
+  next->configured.clear();
+  for (const auto& t : next->targets)
+    for (const auto& c : config_.targets)
+      if (c.id == t.id && !same_region(c.region, t.region)) next->configured[t.id] = c.region;
+  // The corridors given are where the face is now: each is anchored at the current set-up.
+  replace(std::move(next), true);
   return {};
 }
 

@@ -262,14 +262,18 @@ db_sink::db_sink(pqxx::connection& c, int srid) : c_(c) {
              "INSERT INTO events (station, t, kind, from_state, state, reason, role) VALUES ($1, " +
                  micros_to_timestamptz("$2::bigint") +
                  ", $3, $4, $5, $6, $7) ON CONFLICT DO NOTHING");
-  c_.prepare("gyrorts_insert_setup",
-             "INSERT INTO setups (station, id, t, northing, easting, height, omega, convergence,"
-             " gyro_constant, covariance, method, residuals, sigma0, quality,"
-             " control_points_version, gyro_calibration) VALUES ($1, $2, " +
-                 micros_to_timestamptz("$3::bigint") +
-                 ", $4, $5, $6, $7, $8, $9, $10::float8[], $11, $12::jsonb, $13, $14,"
-                 " NULLIF($15::bigint, 0), NULLIF($16::bigint, 0))"
-                 " ON CONFLICT (station, id) DO NOTHING");
+  c_.prepare(
+      "gyrorts_insert_setup",
+      "INSERT INTO setups (station, id, t, northing, easting, height, omega, convergence,"
+      " gyro_constant, covariance, method, residuals, sigma0, quality, face,"
+      " control_points_version, gyro_calibration) VALUES ($1, $2, " +
+          micros_to_timestamptz("$3::bigint") +
+          ", $4, $5, $6, $7, $8, $9, $10::float8[], $11, $12::jsonb, $13, $14, $15::jsonb,"
+          " NULLIF($16::bigint, 0), NULLIF($17::bigint, 0))"
+          // A later copy of a set-up (its corridors given again) replaces the face it stored.
+          " ON CONFLICT (station, id) DO UPDATE SET face = EXCLUDED.face"
+          " WHERE coalesce((EXCLUDED.face->>'revision')::int, 0)"
+          " > coalesce((setups.face->>'revision')::int, 0)");
 }
 
 batch_result db_sink::write(std::span<const service::fix> fixes,
@@ -325,12 +329,14 @@ batch_result db_sink::write(std::span<const service::fix> fixes,
     std::string residuals = valid_utf8(s.residuals_json);
     if (residuals.empty()) residuals = "[]";
     if (!nlohmann::json::accept(residuals)) residuals = nlohmann::json(residuals).dump();
+    std::string face = valid_utf8(s.face_json);
+    if (face.empty() || !nlohmann::json::accept(face)) face = "{}";
     const pqxx::result r = tx.exec_prepared(
         "gyrorts_insert_setup", valid_utf8(s.station), s.id, to_micros(s.t),
         format_double(s.northing), format_double(s.easting), format_double(s.height),
         format_double(s.omega), format_double(s.convergence), format_double(s.gyro_constant),
         format_double_array(s.covariance), valid_utf8(s.method), residuals, format_double(s.sigma0),
-        valid_utf8(s.quality), s.control_points_version, s.gyro_calibration);
+        valid_utf8(s.quality), face, s.control_points_version, s.gyro_calibration);
     out.setups_inserted += static_cast<std::uint64_t>(r.affected_rows());
   }
   tx.commit();

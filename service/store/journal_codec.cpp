@@ -164,7 +164,7 @@ std::optional<journal_entry> decode_event(reader& r) {
   return journal_entry(std::move(e));
 }
 
-std::optional<journal_entry> decode_setup(reader& r) {
+std::optional<journal_entry> decode_setup(reader& r, bool with_face) {
   service::setup_record s;
   s.id = r.i64();
   s.station = r.str();
@@ -180,8 +180,10 @@ std::optional<journal_entry> decode_setup(reader& r) {
   s.residuals_json = r.str();
   s.sigma0 = r.f64();
   s.quality = r.str();
-  // Records journalled before these two fields existed end here.
-  if (!r.at_end()) {
+  if (with_face) s.face_json = r.str();
+  // What the set-up used: a setup_face record always has it; a setup record journalled before
+  // these two fields existed ends here.
+  if (with_face || !r.at_end()) {
     s.control_points_version = r.i64();
     s.gyro_calibration = r.i64();
   }
@@ -251,7 +253,7 @@ void encode_record(const service::station_event& e, std::string& out) {
 }
 
 void encode_record(const service::setup_record& s, std::string& out) {
-  frame(out, record_type::setup, [&] {
+  frame(out, record_type::setup_face, [&] {
     put_i64(out, s.id);
     put_str(out, s.station);
     put_time(out, s.t);
@@ -266,6 +268,7 @@ void encode_record(const service::setup_record& s, std::string& out) {
     put_str(out, s.residuals_json);
     put_f64(out, s.sigma0);
     put_str(out, s.quality);
+    put_str(out, s.face_json);
     put_i64(out, s.control_points_version);
     put_i64(out, s.gyro_calibration);
   });
@@ -296,7 +299,10 @@ std::optional<decoded_record> decode_record(std::string_view bytes) {
       entry = decode_event(r);
       break;
     case record_type::setup:
-      entry = decode_setup(r);
+      entry = decode_setup(r, false);
+      break;
+    case record_type::setup_face:
+      entry = decode_setup(r, true);
       break;
     default:
       return std::nullopt;

@@ -176,6 +176,17 @@ try {
           !buttons.includes('stop'),
       buttons.join(' '));
 
+  // The gyro calibration block offers its button in set_up; this service has no database, so the
+  // server refuses the calibration (503, it would not be stored) and the card says why.
+  await card(page).locator('button[data-command="calibrate_gyro"]').click();
+  const calibrationNotice = await until('the calibration answer on the page', async () => {
+    const t = await card(page).locator('[data-role="notice"]').textContent();
+    return t.includes('would not be stored') ? t : null;
+  }, {timeoutMs: 10000});
+  check(
+      'calibrate gyro from the page: refused without a database',
+      calibrationNotice.startsWith('db_unavailable'), calibrationNotice);
+
   // 5. A reload resumes the trail (no fixes arrive in set_up: only `since` can bring it back).
   await page.waitForTimeout(1200);  // the page saves its stream position every second
   const beforeReload = await trail(page);
@@ -244,6 +255,31 @@ try {
       'a trail that starts at the first fix comes back whole', fromTheStart.first === 1,
       `${fromTheStart.points} points from #${fromTheStart.first}`);
   await whole.close();
+
+  // 8. The support advances: after the station's next set-up the corridor (which follows the
+  // station) is drawn where GET /targets puts it, moved from where the page first drew it.
+  const corridor = page.locator('#plan .region[data-target]').first();
+  const drawnBefore = Number(await corridor.getAttribute('data-from-northing'));
+  // The operator stopped the automatic mode above; back in it, the station tracks, sees the
+  // support move (a tilt jump) and sets up again by itself.
+  const resumed = await call(
+      system.base, 'POST', `/api/v1/stations/${STATION}/commands`, OPERATOR, {command: 'auto'});
+  check('automatic mode again', resumed.status === 200, JSON.stringify(resumed.body));
+  await until('tracking again', async () => {
+    const s = (await call(system.base, 'GET', `/api/v1/stations/${STATION}`, OPERATOR)).body;
+    return s.state === 'tracking' ? s : null;
+  }, {timeoutMs: 60000, everyMs: 250});
+  const advanced = await fetch(`${system.simControl}/station/advance`, {method: 'POST', body: '{}'});
+  check('the simulator advances the support', advanced.status === 200, String(advanced.status));
+  const movedRegion = await until('the corridor moved in GET /targets', async () => {
+    const t = (await call(system.base, 'GET', '/api/v1/targets', OPERATOR)).body.targets[0];
+    return Math.abs(t.region.from_northing - drawnBefore) > 0.1 ? t.region : null;
+  }, {timeoutMs: 90000, everyMs: 500});
+  await until('the page drawing the moved corridor', async () =>
+    Math.abs(Number(await corridor.getAttribute('data-from-northing')) - movedRegion.from_northing) <
+        1e-6, {timeoutMs: 15000});
+  check('the dashboard draws the moved corridor', true,
+        `from_northing ${drawnBefore.toFixed(3)} -> ${movedRegion.from_northing.toFixed(3)}`);
 
   check('no script errors on the page', pageErrors.length === 0, pageErrors.join('; '));
 } catch (e) {
