@@ -106,6 +106,46 @@ TEST_F(rest, commands_move_the_state_or_are_refused_naming_it) {
   EXPECT_TRUE(get("/stations/s1").json()["automatic"].get<bool>());
 }
 
+// The request of a gyro calibration is checked by the api before the backend sees it; the list
+// and the accept name the station; the station's view has "calibration" (null when not running).
+TEST_F(rest, gyro_calibrations_are_started_with_a_checked_number_of_runs_and_accepted_once) {
+  const auto start = [&](const std::string& body, const std::string& token = operator_token) {
+    return send(verb::post, "/stations/s1/gyro_calibrations", body, token);
+  };
+  const auto too_few = start(R"({"runs": 1})");
+  EXPECT_EQ(too_few.status, 422u);
+  EXPECT_EQ(too_few.json()["error"]["message"], "'runs' must be from 2 to 50");
+  EXPECT_EQ(start(R"({"runs": 51})").status, 422u);
+  EXPECT_EQ(start(R"({"runs": 5, "target": "t1"})").status, 422u);
+  EXPECT_EQ(start(R"({"runs": 5.5})").status, 400u);
+  EXPECT_EQ(start(R"({"runs": "5"})").status, 400u);
+  EXPECT_EQ(start(R"({})").status, 400u);
+  EXPECT_EQ(start("[5]").status, 400u);
+  EXPECT_EQ(start(R"({"runs": 5})", viewer_token).status, 403u);
+  EXPECT_EQ(send(verb::post, "/stations/nope/gyro_calibrations", R"({"runs": 5})").status, 404u);
+  EXPECT_TRUE(get("/stations/s1").json()["calibration"].is_null());
+
+  const auto started = start(R"({"runs": 5})");
+  ASSERT_EQ(started.status, 202u) << started.body;
+  EXPECT_EQ(started.json()["runs"], 5);
+  EXPECT_EQ(started.json()["state"], "calibrating_gyro");
+  const auto list = get("/stations/s1/gyro_calibrations");
+  ASSERT_EQ(list.status, 200u);
+  ASSERT_EQ(list.json()["gyro_calibrations"].size(), 1u);
+  EXPECT_EQ(list.json()["gyro_calibrations"][0]["by"], "olga");
+  EXPECT_EQ(get("/stations/s2/gyro_calibrations").json()["gyro_calibrations"].size(), 0u);
+
+  EXPECT_EQ(send(verb::post, "/stations/s1/gyro_calibrations/x/accept", "").status, 400u);
+  EXPECT_EQ(send(verb::post, "/stations/s1/gyro_calibrations/0/accept", "").status, 400u);
+  EXPECT_EQ(send(verb::post, "/stations/s2/gyro_calibrations/1/accept", "").status, 404u);
+  const auto accepted = send(verb::post, "/stations/s1/gyro_calibrations/1/accept", "");
+  ASSERT_EQ(accepted.status, 200u) << accepted.body;
+  EXPECT_EQ(accepted.json()["accepted_by"], "olga");
+  const auto again = send(verb::post, "/stations/s1/gyro_calibrations/1/accept", "");
+  EXPECT_EQ(again.status, 409u);
+  EXPECT_EQ(again.error_code(), "invalid_in_state");
+}
+
 TEST_F(rest, events_with_limits) {
   command("s1", {{"command", "level"}});
   command("s1", {{"command", "orient"}});
