@@ -8,6 +8,7 @@ add_library(gyrorts_app STATIC
   cli/report_command.cpp
   cli/serve_command.cpp
   cli/version_command.cpp
+  fusion_sink.cpp
   service_backend.cpp
   site_start.cpp
 )

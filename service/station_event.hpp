@@ -1,4 +1,5 @@
-// station_event.hpp: one stored and streamed event of a station (state change, command, fault).
+// station_event.hpp: one stored and streamed event of a station (state change, command, fault,
+// alert).
 #pragma once
 
 #include <chrono>
@@ -7,7 +8,9 @@
 namespace gyrorts::service {
 
 struct station_event {
-  enum class kind { state_change, command, fault };
+  // alert: a check across stations (the fused track's consistency) raised or cleared; `state` is
+  // the station's state when it came.
+  enum class kind { state_change, command, fault, alert };
   kind type = kind::state_change;
   std::string station;
   std::chrono::system_clock::time_point t;

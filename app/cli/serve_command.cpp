@@ -1,6 +1,7 @@
 // serve_command.cpp: `gyrorts serve`: config, migrations, store, stations, API, graceful shutdown.
 #include "api/server.hpp"
 #include "app/cli/command.hpp"
+#include "app/fusion_sink.hpp"
 #include "app/service_backend.hpp"
 #include "app/site_start.hpp"
 #include "drivers/cli/options.hpp"
@@ -376,13 +377,36 @@ int serve_command(std::span<char* const> args) {
               << mqtt->topics().site_filter() << std::endl;
   }
 
+  // A target that two stations or more track gets one fused track of all their fixes.
+  std::function<void(const service::station_event&)> on_event;
+  std::function<std::string(const std::string&)> state_of;
+  app::fusion_outputs fo;
+  fo.hub = &hub;
+  fo.on_fused = [&](const service::fusion::fused_fix&, const service::geodetic_position&,
+                    const service::shared_frame& frame) {
+    if (mqtt) mqtt->publish_target(frame);
+  };
+  fo.on_event = [&](const service::station_event& e) {
+    on_event(e);
+  };
+  fo.state_of = [&](const std::string& station) {
+    return state_of(station);
+  };
+  app::fusion_sink fusion(
+      config.fusion.enabled ? config.shared_targets() : std::vector<std::string>{},
+      config.fusion.params, service::site_model{grid, {}, 0.0, config.site.geoid_separation}, fo);
+  if (fusion.active())
+    std::clog << "gyrorts serve: fused tracks of " << config.shared_targets().size()
+              << " target(s) seen by several stations" << std::endl;
+
   service::result_sinks sinks;
   sinks.on_fix = [&](const service::fix& f) {
     const auto frame = hub.publish(f);
     if (mqtt) mqtt->publish_fix(frame);
     writer.submit(f);
+    fusion.on_fix(f);
   };
-  sinks.on_event = [&](const service::station_event& e) {
+  on_event = [&](const service::station_event& e) {
     const auto frame = hub.publish(e);
     if (mqtt) mqtt->publish_event(e, frame);
     writer.submit(e);
@@ -390,9 +414,12 @@ int serve_command(std::span<char* const> args) {
     if (e.type != service::station_event::kind::command)
       std::clog << "gyrorts " << e.station << ": "
                 << (e.type == service::station_event::kind::fault ? "fault in " + e.state
-                                                                  : e.from_state + " -> " + e.state)
+                    : e.type == service::station_event::kind::alert
+                        ? "alert in " + e.state
+                        : e.from_state + " -> " + e.state)
                 << " (" << e.reason << ")\n";
   };
+  sinks.on_event = on_event;
   sinks.on_setup = [&](const service::setup_record& s) {
     writer.submit(s);
   };
@@ -427,6 +454,10 @@ int serve_command(std::span<char* const> args) {
       },
       sinks);
   nodes.set_list_versions(site_versions.control_points_version, site_versions.targets_version);
+  state_of = [&](const std::string& station) {
+    const auto s = nodes.find(station);
+    return s ? std::string(service::to_string(s->view().state)) : std::string();
+  };
 
   app::store_queries sq;
   sq.database_up = [&] {
@@ -482,6 +513,7 @@ int serve_command(std::span<char* const> args) {
     return 1;
   }
   if (mqtt) mqtt->start();
+  fusion.start(io.get_executor(), std::chrono::milliseconds(100));
   nodes.start();
   std::cout << "gyrorts serve: listening on http://" << server.local_endpoint() << " with "
             << config.stations.size() << " station(s)" << std::endl;
@@ -495,6 +527,7 @@ int serve_command(std::span<char* const> args) {
         [&]() -> asio::awaitable<void> {
           co_await server.shutdown();
           co_await nodes.shutdown();
+          fusion.stop();
           if (mqtt) co_await mqtt->shutdown(std::chrono::seconds(3));
           hub.close();
           station_work.reset();

@@ -4,6 +4,7 @@
 #include "drivers/json/field_reader.hpp"
 #include "service/mqtt/topics.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -271,6 +272,32 @@ mqtt_config parse_mqtt(const field_reader& r, const site_config& site) {
   return m;
 }
 
+fusion_config parse_fusion(const field_reader& r) {
+  fusion_config f;
+  auto& p = f.params;
+  f.enabled = r.boolean("enabled", f.enabled);
+  p.process_noise = r.number("process_noise", p.process_noise, 1e-4, 100.0);
+  p.reorder_window = r.number("reorder_window_s", p.reorder_window, 0.0, 10.0);
+  p.station_timeout = r.number("station_timeout_s", p.station_timeout, 0.1, 600.0);
+  p.max_gap = r.number("max_gap_s", p.max_gap, 0.1, 3600.0);
+  if (r.has("consistency")) {
+    const auto c = r.object("consistency");
+    auto& k = p.consistency;
+    k.pair_window = c.number("pair_window_s", k.pair_window, 0.0, 10.0);
+    k.threshold = c.number("chi_square", k.threshold, 0.1, 1e6);
+    k.window =
+        static_cast<std::size_t>(c.integer("window", static_cast<long long>(k.window), 1, 10000));
+    k.alert_after = static_cast<std::size_t>(c.integer(
+        "alert_after", static_cast<long long>(k.alert_after), 1, static_cast<long long>(k.window)));
+    k.clear_below =
+        static_cast<std::size_t>(c.integer("clear_below", static_cast<long long>(k.clear_below), 1,
+                                           static_cast<long long>(k.alert_after)));
+    c.finish();
+  }
+  r.finish();
+  return f;
+}
+
 template <class T, class Parse>
 std::vector<T> parse_list(const nlohmann::json& list, const std::string& key, Parse parse) {
   if (!list.is_array()) throw config_error(key, "must be an array");
@@ -302,6 +329,17 @@ const control_point_config* service_config::find_control_point(std::string_view 
   return nullptr;
 }
 
+std::vector<std::string> service_config::shared_targets() const {
+  std::vector<std::string> out;
+  for (const auto& t : targets) {
+    std::size_t n = 0;
+    for (const auto& s : stations)
+      if (std::find(s.targets.begin(), s.targets.end(), t.id) != s.targets.end()) ++n;
+    if (n >= 2) out.push_back(t.id);
+  }
+  return out;
+}
+
 const target_config* service_config::find_target(std::string_view id) const {
   for (const auto& t : targets)
     if (t.id == id) return &t;
@@ -317,6 +355,7 @@ service_config parse_config(const nlohmann::json& document) {
   c.database = parse_database(root.object("database"));
   c.api = parse_api(root.object("api"));
   if (root.has("mqtt")) c.mqtt = parse_mqtt(root.object("mqtt"), c.site);
+  if (root.has("fusion")) c.fusion = parse_fusion(root.object("fusion"));
   c.control_points = parse_control_points(root.array("control_points"), "/control_points");
   c.targets = parse_targets(root.array("targets"), "/targets");
   c.stations = parse_list<station_config>(root.array("stations"), "/stations", parse_station);
@@ -338,12 +377,23 @@ service_config parse_config(const nlohmann::json& document) {
       if (s.id == mqtt::service_level)
         throw config_error(key + "/id",
                            "\"service\" is the level of the service's own MQTT status topic");
+      if (s.id == mqtt::target_level)
+        throw config_error(key + "/id", "\"target\" is the level of the fused tracks' MQTT topics");
     }
     for (std::size_t j = 0; j < i && !s.instrument.trace.empty(); ++j)
       if (c.stations[j].instrument.trace == s.instrument.trace)
         throw config_error(key + "/instrument/trace",
                            "is the trace of station \"" + c.stations[j].id + "\" too");
   }
+  // A fused track's MQTT topic is {prefix}/{site}/target/{id}.
+  if (c.mqtt && c.fusion.enabled)
+    for (std::size_t i = 0; i < c.targets.size(); ++i) {
+      const auto shared = c.shared_targets();
+      if (std::find(shared.begin(), shared.end(), c.targets[i].id) == shared.end()) continue;
+      if (const auto p = mqtt::topic_level_problem(c.targets[i].id); !p.empty())
+        throw config_error("/targets/" + std::to_string(i) + "/id",
+                           p + ": with /mqtt the id of a fused target names its topic");
+    }
   root.finish();
   return c;
 }

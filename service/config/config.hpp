@@ -4,6 +4,7 @@
 #include "drivers/json/field_error.hpp"
 #include "drivers/json/site.hpp"
 #include "drivers/mqtt/broker_url.hpp"
+#include "service/fusion/fusion_params.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -182,17 +183,27 @@ struct mqtt_config {
   std::size_t outbox_size = 10000;  // messages waiting for the broker; then the oldest goes
 };
 
+// The fused tracks (docs/configuration.md, "fusion"): a target tracked by two stations or more
+// gets one track from all their fixes.
+struct fusion_config {
+  bool enabled = true;
+  fusion::fusion_params params;
+};
+
 struct service_config {
   site_config site;
   database_config database;
   api_config api;
   std::optional<mqtt_config> mqtt;
+  fusion_config fusion;
   std::vector<control_point_config> control_points;
   std::vector<target_config> targets;
   std::vector<station_config> stations;
 
   const control_point_config* find_control_point(std::string_view id) const;
   const target_config* find_target(std::string_view id) const;
+  // The targets in the `targets` lists of two stations or more (fused when fusion is enabled).
+  std::vector<std::string> shared_targets() const;
 };
 
 // Parses and validates; throws config_error naming the key on any problem.

@@ -1,6 +1,8 @@
 // consistency.hpp: do two stations agree on one prism? Chi-square of their fixes near one epoch.
 #pragma once
 
+#include "service/fusion/fusion_params.hpp"
+
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -11,14 +13,6 @@
 #include <utility>
 
 namespace gyrorts::service::fusion {
-
-struct consistency_params {
-  double pair_window = 0.1;      // s: two stations' fixes this close in epoch are compared
-  double threshold = 16.266236;  // chi-square, 3 degrees of freedom, 99.9 %
-  std::size_t window = 10;       // the last comparisons of a pair that are kept
-  std::size_t alert_after = 6;   // failures among them that raise the alert
-  std::size_t clear_below = 2;   // failures among them under which an alert clears
-};
 
 // One comparison of station a's fix against station b's, b's moved to a's epoch.
 struct comparison {
@@ -35,6 +29,7 @@ std::optional<comparison> compare(const Eigen::Vector3d& p_a, const Eigen::Matri
 
 // A change of a pair's alert: raised (with the figures that raised it) or cleared.
 struct alert_change {
+  std::string target;
   std::string station_a, station_b;  // in name order
   bool raised = false;
   std::size_t failures = 0, of = 0;  // failures among the last `of` comparisons

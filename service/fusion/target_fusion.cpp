@@ -130,7 +130,10 @@ void target_fusion::release(const station_fix& f, fusion_output& out) {
       const Eigen::Matrix3d cov = other.covariance + dt * dt * velocity_cov;
       const auto c = compare(f.position, f.covariance, moved, cov, params_.consistency.threshold);
       if (!c) continue;
-      if (auto change = monitor_.record(f.station, station, *c)) out.alerts.push_back(*change);
+      if (auto change = monitor_.record(f.station, station, *c)) {
+        change->target = target_;
+        out.alerts.push_back(*change);
+      }
     }
   }
   last_released_by_.insert_or_assign(f.station, f);

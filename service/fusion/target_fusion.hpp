@@ -5,6 +5,7 @@
 #include "geo/kalman.hpp"
 #include "service/fix.hpp"
 #include "service/fusion/consistency.hpp"
+#include "service/fusion/fusion_params.hpp"
 
 #include <Eigen/Core>
 
@@ -15,14 +16,6 @@
 #include <vector>
 
 namespace gyrorts::service::fusion {
-
-struct fusion_params {
-  double process_noise = 0.5;   // m/s^2: sigma of the target's acceleration
-  double reorder_window = 0.3;  // s: a fix waits at most this long for other stations' earlier ones
-  double station_timeout = 2.0;  // s without a fix: the station no longer contributes
-  double max_gap = 10.0;         // s without any fix: the track starts again on the next
-  consistency_params consistency;
-};
 
 // One station's fix as the fusion takes it: epoch, position and its covariance (grid, m, m^2).
 struct station_fix {
@@ -76,6 +69,7 @@ class target_fusion {
 
   const fusion_counters& counters() const { return counters_; }
   const std::string& target() const { return target_; }
+  std::int64_t last_seq() const { return seq_; }
 
  private:
   void release(const station_fix& f, fusion_output& out);

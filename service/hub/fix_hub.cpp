@@ -12,6 +12,7 @@
 namespace gyrorts::service {
 
 bool stream_filter::matches(const stream_frame& frame) const {
+  if (frame.type == stream_frame::kind::target) return target.empty() || target == frame.target;
   if (!station.empty() && station != frame.station) return false;
   if (frame.type == stream_frame::kind::fix && !target.empty() && target != frame.target)
     return false;
@@ -100,6 +101,20 @@ shared_frame fix_hub::publish(const station_event& event) {
 
   const std::lock_guard lock(mutex_);
   ++events_;
+  fan_out(shared);
+  return shared;
+}
+
+shared_frame fix_hub::publish_target(const std::string& target, clock::time_point t,
+                                     std::string text) {
+  auto frame = std::make_shared<stream_frame>();
+  frame->type = stream_frame::kind::target;
+  frame->target = target;
+  frame->t = t;
+  frame->text = std::move(text);
+  shared_frame shared = std::move(frame);
+
+  const std::lock_guard lock(mutex_);
   fan_out(shared);
   return shared;
 }

@@ -25,10 +25,10 @@ namespace gyrorts::service {
 
 // One stream message, serialised once and shared by every subscriber.
 struct stream_frame {
-  enum class kind : std::uint8_t { fix, state };
+  enum class kind : std::uint8_t { fix, state, target };  // target: a fused track's fix
   kind type = kind::fix;
   std::string station;
-  std::string target;             // fix frames only
+  std::string target;             // fix and target frames
   std::int64_t seq = 0;           // fix frames only
   clock::time_point t;            // measurement epoch (fix) or event time (state)
   clock::time_point received_at;  // fix frames: when the instrument's reply arrived
@@ -38,7 +38,7 @@ struct stream_frame {
 using shared_frame = std::shared_ptr<const stream_frame>;
 
 // Which frames a subscriber wants; an empty field matches everything. State frames are matched on
-// the station only.
+// the station only, target frames (fused tracks, made of several stations) on the target only.
 struct stream_filter {
   std::string station;
   std::string target;
@@ -114,6 +114,8 @@ class fix_hub {
   // Each returns the frame it made, for the other outputs of the same text (MQTT).
   shared_frame publish(const fix& value);
   shared_frame publish(const station_event& event);
+  // A fused track's fix (its JSON text made by the caller): streamed, not kept for replay.
+  shared_frame publish_target(const std::string& target, clock::time_point t, std::string text);
 
   std::shared_ptr<subscription> subscribe(boost::asio::any_io_executor ex, stream_filter filter);
 

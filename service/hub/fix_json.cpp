@@ -175,6 +175,9 @@ nlohmann::json event_record_to_json(const station_event& event) {
     case station_event::kind::fault:
       j["kind"] = "fault";
       break;
+    case station_event::kind::alert:
+      j["kind"] = "alert";
+      break;
   }
   j["from"] = event.from_state;
   j["role"] = event.role;

@@ -68,6 +68,11 @@ void publisher::publish_fix(const shared_frame& frame) {
   enqueue({topics_.fix(frame->station), text_of(frame), false});
 }
 
+void publisher::publish_target(const shared_frame& frame) {
+  if (!frame) return;
+  enqueue({topics_.target(frame->target), text_of(frame), false});
+}
+
 void publisher::publish_event(const station_event& event, const shared_frame& frame) {
   if (event.type != station_event::kind::state_change || !frame) return;
   enqueue({topics_.state(event.station), text_of(frame), true});

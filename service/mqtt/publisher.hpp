@@ -48,6 +48,8 @@ class publisher {
   void start();
   // A fix frame of the hub, on {prefix}/{site}/{station}/fix.
   void publish_fix(const shared_frame& frame);
+  // A target frame of the hub (a fused track's fix), on {prefix}/{site}/target/{target}.
+  void publish_target(const shared_frame& frame);
   // A state change, retained on .../state (its hub frame), and the station's status when it
   // changes; other events are not published.
   void publish_event(const station_event& event, const shared_frame& frame);

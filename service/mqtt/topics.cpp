@@ -9,6 +9,9 @@ topic_names::topic_names(std::string prefix, std::string site)
 std::string topic_names::fix(std::string_view station) const {
   return base_ + std::string(station) + "/fix";
 }
+std::string topic_names::target(std::string_view target) const {
+  return base_ + std::string(target_level) + "/" + std::string(target);
+}
 std::string topic_names::state(std::string_view station) const {
   return base_ + std::string(station) + "/state";
 }

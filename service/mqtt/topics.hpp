@@ -8,6 +8,8 @@ namespace gyrorts::service::mqtt {
 
 // The level of the service's own status topic; no station may take it.
 inline constexpr std::string_view service_level = "service";
+// The level of the fused tracks' topics ({prefix}/{site}/target/{id}); no station may take it.
+inline constexpr std::string_view target_level = "target";
 
 class topic_names {
  public:
@@ -16,6 +18,7 @@ class topic_names {
   std::string state(std::string_view station) const;   // each state change, retained
   std::string status(std::string_view station) const;  // online/offline, retained
   std::string service_status() const;                  // online/offline, retained, the will
+  std::string target(std::string_view target) const;   // each fix of a target's fused track
   // What a consumer subscribes to for the whole site: {prefix}/{site}/#.
   std::string site_filter() const;
 

@@ -52,6 +52,8 @@ const char* event_kind(service::station_event::kind k) {
       return "command";
     case service::station_event::kind::fault:
       return "fault";
+    case service::station_event::kind::alert:
+      return "alert";
   }
   return "fault";
 }

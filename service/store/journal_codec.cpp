@@ -152,7 +152,7 @@ std::optional<journal_entry> decode_fix(reader& r, bool with_geodetic) {
 std::optional<journal_entry> decode_event(reader& r) {
   service::station_event e;
   const std::uint8_t kind = r.u8();
-  if (kind > static_cast<std::uint8_t>(service::station_event::kind::fault)) return std::nullopt;
+  if (kind > static_cast<std::uint8_t>(service::station_event::kind::alert)) return std::nullopt;
   e.type = static_cast<service::station_event::kind>(kind);
   e.station = r.str();
   e.t = r.time();

@@ -61,6 +61,7 @@ service::fix to_fix(const pqxx::row& r) {
 service::station_event::kind event_kind(const std::string& s) {
   if (s == "state_change") return service::station_event::kind::state_change;
   if (s == "command") return service::station_event::kind::command;
+  if (s == "alert") return service::station_event::kind::alert;
   return service::station_event::kind::fault;
 }
 

@@ -217,6 +217,7 @@ TEST(Fusion, AStationWhoseSetUpMovedRaisesTheConsistencyAlertNamingThePair) {
   }
   ASSERT_EQ(alerts.size(), 1u);
   EXPECT_TRUE(alerts[0].raised);
+  EXPECT_EQ(alerts[0].target, "shearer-1");
   EXPECT_EQ(alerts[0].station_a, "a");
   EXPECT_EQ(alerts[0].station_b, "b");
   EXPECT_NEAR(alerts[0].distance, 0.06, 0.01);
