@@ -10,6 +10,7 @@ add_library(gyrorts_app STATIC
   cli/serve_command.cpp
   cli/version_command.cpp
   calibration_store.cpp
+  fusion_sink.cpp
   service_backend.cpp
   site_start.cpp
 )
