@@ -81,6 +81,11 @@ asio::awaitable<result<std::string>> station::start_gyro_calibration(int runs, s
   if (!caps_.gyro)
     co_return failure(errc::invalid_in_state,
                       "station " + config_.id + ": the instrument has no gyro to calibrate");
+  if (serial_.empty())
+    co_return failure(errc::invalid_in_state,
+                      "station " + config_.id +
+                          ": the instrument reports no serial number, to which a calibration "
+                          "would belong");
   auto at = calibration_station_now();
   if (!at) co_return at.error();
   calibration_at_ = *at;
