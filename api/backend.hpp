@@ -8,6 +8,7 @@
 #include "service/mqtt/mqtt_stats.hpp"
 #include "service/setup_record.hpp"
 #include "service/station_event.hpp"
+#include "service/target_fix.hpp"
 
 #include <boost/asio/awaitable.hpp>
 #include <nlohmann/json.hpp>
@@ -117,6 +118,10 @@ class backend {
 
   // errc::unknown_target, errc::db_unavailable
   virtual boost::asio::awaitable<result<std::vector<service::fix>>> tracks(
+      const track_query& query) = 0;
+  // The fused track of query.target (query.station unused), oldest first.
+  // errc::unknown_target, errc::db_unavailable
+  virtual boost::asio::awaitable<result<std::vector<service::target_fix>>> target_track(
       const track_query& query) = 0;
 
   // {"target","n","rmse":{"northing","easting","height","3d"},"relative_rmse","distance",

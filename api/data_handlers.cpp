@@ -2,6 +2,7 @@
 // analysis.
 #include "api/handlers.hpp"
 #include "service/analysis/advances.hpp"
+#include "service/fusion/fused_json.hpp"
 #include "service/hub/fix_json.hpp"
 
 #include <cmath>
@@ -192,6 +193,25 @@ reply tracks(request_context& ctx) {
   }
   nlohmann::json list = nlohmann::json::array();
   for (const auto& f : *fixes) list.push_back(service::fix_to_json(f));
+  co_return json_response({{"target", q.target}, {"fixes", std::move(list)}});
+}
+
+reply target_track(request_context& ctx) {
+  const auto& query = ctx.target.query;
+  track_query q;
+  q.target = ctx.params.at(0);
+  const auto range = range_of(query);
+  if (!range) co_return range.error();
+  q.from = range->first;
+  q.to = range->second;
+  const auto limit =
+      query.get_int("limit", 1, static_cast<std::int64_t>(ctx.config.max_track_limit));
+  if (!limit) co_return limit.error();
+  q.limit = static_cast<std::size_t>(limit->value_or(1000));
+  auto fixes = co_await ctx.service.target_track(q);
+  if (!fixes) co_return fixes.error();
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& f : *fixes) list.push_back(service::fusion::target_fix_to_json(f));
   co_return json_response({{"target", q.target}, {"fixes", std::move(list)}});
 }
 

@@ -23,6 +23,7 @@ reply target_history(request_context& ctx);
 reply setups(request_context& ctx);
 reply advances(request_context& ctx);
 reply tracks(request_context& ctx);
+reply target_track(request_context& ctx);
 reply analysis(request_context& ctx);
 
 // The JSON form of a station as GET /stations/{id} answers it.

@@ -31,6 +31,8 @@ std::span<const route> routes() {
       route{http::verb::put, "/targets", access::write, "putTargets", handlers::put_targets},
       route{http::verb::get, "/targets/history", access::read, "listTargetVersions",
             handlers::target_history},
+      route{http::verb::get, "/targets/{id}/track", access::read, "getTargetTrack",
+            handlers::target_track},
       route{http::verb::get, "/setups", access::read, "listSetups", handlers::setups},
       route{http::verb::get, "/advances", access::read, "listAdvances", handlers::advances},
       route{http::verb::get, "/tracks", access::read, "getTracks", handlers::tracks},

@@ -27,11 +27,12 @@ void fusion_sink::emit(const service::fusion::fusion_output& out) {
       std::lock_guard lock(model_mutex_);
       g = model_.geodetic_of({f.position.x(), f.position.y(), f.position.z()});
     }
+    auto record = service::fusion::target_fix_of(f, g);
     service::shared_frame frame;
     if (outputs_.hub)
-      frame =
-          outputs_.hub->publish_target(f.target, f.t, service::fusion::fused_to_json(f, g).dump());
-    if (outputs_.on_fused) outputs_.on_fused(f, g, frame);
+      frame = outputs_.hub->publish_target(f.target, f.t,
+                                           service::fusion::target_fix_to_json(record).dump());
+    if (outputs_.on_fused) outputs_.on_fused(record, frame);
   }
   if (!outputs_.on_event) return;
   for (const auto& a : out.alerts)

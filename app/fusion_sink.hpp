@@ -7,6 +7,7 @@
 #include "service/hub/fix_hub.hpp"
 #include "service/station/station.hpp"
 #include "service/station_event.hpp"
+#include "service/target_fix.hpp"
 
 #include <boost/asio/any_io_executor.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -23,9 +24,7 @@ namespace gyrorts::app {
 struct fusion_outputs {
   service::fix_hub* hub = nullptr;
   // Each fused fix after the hub made its frame (MQTT, the store); may be empty.
-  std::function<void(const service::fusion::fused_fix&, const service::geodetic_position&,
-                     const service::shared_frame&)>
-      on_fused;
+  std::function<void(const service::target_fix&, const service::shared_frame&)> on_fused;
   std::function<void(const service::station_event&)> on_event;      // the consistency alerts
   std::function<std::string(const std::string& station)> state_of;  // a station's state now
 };

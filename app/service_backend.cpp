@@ -276,6 +276,17 @@ asio::awaitable<result<std::vector<service::fix>>> service_backend::tracks(
   co_return co_await blocking<std::vector<service::fix>>(std::move(call));
 }
 
+asio::awaitable<result<std::vector<service::target_fix>>> service_backend::target_track(
+    const track_query& query) {
+  if (!nodes_.items()->target(query.target))
+    co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");
+  if (!store_.target_track) co_return failure(errc::db_unavailable, "no database configured");
+  auto call = [this, query] {
+    return store_.target_track(query);
+  };
+  co_return co_await blocking<std::vector<service::target_fix>>(std::move(call));
+}
+
 asio::awaitable<result<nlohmann::json>> service_backend::analysis(const analysis_query& query) {
   if (!nodes_.items()->target(query.target))
     co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");

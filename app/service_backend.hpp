@@ -18,6 +18,7 @@ struct store_queries {
   std::function<bool()> database_up;
   std::function<std::size_t()> queue_depth;
   std::function<std::vector<service::fix>(const api::track_query&)> tracks;
+  std::function<std::vector<service::target_fix>(const api::track_query&)> target_track;
   std::function<std::vector<service::fix>(std::string_view station, std::int64_t since,
                                           std::size_t limit)>
       fixes_since;
@@ -61,6 +62,8 @@ class service_backend final : public api::backend {
   boost::asio::awaitable<service::result<std::vector<service::setup_record>>> setups(
       std::optional<std::string> station) override;
   boost::asio::awaitable<service::result<std::vector<service::fix>>> tracks(
+      const api::track_query& query) override;
+  boost::asio::awaitable<service::result<std::vector<service::target_fix>>> target_track(
       const api::track_query& query) override;
   boost::asio::awaitable<service::result<nlohmann::json>> analysis(
       const api::analysis_query& query) override;

@@ -382,9 +382,9 @@ int serve_command(std::span<char* const> args) {
   std::function<std::string(const std::string&)> state_of;
   app::fusion_outputs fo;
   fo.hub = &hub;
-  fo.on_fused = [&](const service::fusion::fused_fix&, const service::geodetic_position&,
-                    const service::shared_frame& frame) {
+  fo.on_fused = [&](const service::target_fix& t, const service::shared_frame& frame) {
     if (mqtt) mqtt->publish_target(frame);
+    writer.submit(t);
   };
   fo.on_event = [&](const service::station_event& e) {
     on_event(e);
@@ -474,6 +474,10 @@ int serve_command(std::span<char* const> args) {
     sq.tracks = [&](const api::track_query& q) {
       service::store::track_query sq2{q.target, q.station, q.from, q.to, q.limit};
       return queries->track(sq2);
+    };
+    sq.target_track = [&](const api::track_query& q) {
+      service::store::track_query sq2{q.target, std::nullopt, q.from, q.to, q.limit};
+      return queries->target_track(sq2);
     };
     sq.fixes_since = [&](std::string_view station, std::int64_t since, std::size_t limit) {
       return queries->fixes_since(std::string(station), since, limit);

@@ -16,26 +16,42 @@ double sigma_of(double variance) {
 
 }  // namespace
 
-nlohmann::json fused_to_json(const fused_fix& f, const geodetic_position& geodetic) {
+target_fix target_fix_of(const fused_fix& f, const geodetic_position& geodetic) {
+  target_fix t;
+  t.target = f.target;
+  t.seq = f.seq;
+  t.t = f.t;
+  t.position = {f.position.x(), f.position.y(), f.position.z()};
+  t.geodetic = geodetic;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      t.covariance[static_cast<std::size_t>(3 * r + c)] = f.covariance(r, c);
+  t.velocity = {f.velocity.x(), f.velocity.y(), f.velocity.z()};
+  t.stations = f.stations;
+  t.updated_by = f.updated_by;
+  return t;
+}
+
+nlohmann::json target_fix_to_json(const target_fix& f) {
   const auto& c = f.covariance;
   return {
       {"type", "target"},
       {"target", f.target},
       {"seq", f.seq},
       {"t", format_utc(f.t)},
-      {"northing", f.position.x()},
-      {"easting", f.position.y()},
-      {"height", f.position.z()},
-      {"latitude", number_or_null(geodetic.latitude)},
-      {"longitude", number_or_null(geodetic.longitude)},
-      {"ellipsoidal_height", number_or_null(geodetic.ellipsoidal_height)},
+      {"northing", f.position.northing},
+      {"easting", f.position.easting},
+      {"height", f.position.height},
+      {"latitude", number_or_null(f.geodetic.latitude)},
+      {"longitude", number_or_null(f.geodetic.longitude)},
+      {"ellipsoidal_height", number_or_null(f.geodetic.ellipsoidal_height)},
       {"sigma",
-       {{"northing", sigma_of(c(0, 0))},
-        {"easting", sigma_of(c(1, 1))},
-        {"height", sigma_of(c(2, 2))},
-        {"horizontal", sigma_of(c(0, 0) + c(1, 1))}}},
+       {{"northing", sigma_of(c[0])},
+        {"easting", sigma_of(c[4])},
+        {"height", sigma_of(c[8])},
+        {"horizontal", sigma_of(c[0] + c[4])}}},
       {"velocity",
-       {{"northing", f.velocity.x()}, {"easting", f.velocity.y()}, {"height", f.velocity.z()}}},
+       {{"northing", f.velocity[0]}, {"easting", f.velocity[1]}, {"height", f.velocity[2]}}},
       {"stations", f.stations},
       {"updated_by", f.updated_by},
   };

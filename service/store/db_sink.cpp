@@ -58,6 +58,21 @@ const char* event_kind(service::station_event::kind k) {
   return "fault";
 }
 
+// A PostgreSQL text[] literal: each element quoted, '"' and '\\' escaped.
+std::string text_array(const std::vector<std::string>& items) {
+  std::string out = "{";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += ',';
+    out += '"';
+    for (const char c : items[i]) {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
+    out += '"';
+  }
+  return out + "}";
+}
+
 bool plain_ascii(std::string_view s) {
   for (const char ch : s) {
     const auto b = static_cast<unsigned char>(ch);
@@ -276,11 +291,23 @@ db_sink::db_sink(pqxx::connection& c, int srid) : c_(c) {
           " ON CONFLICT (station, id) DO UPDATE SET face = EXCLUDED.face"
           " WHERE coalesce((EXCLUDED.face->>'revision')::int, 0)"
           " > coalesce((setups.face->>'revision')::int, 0)");
+  c_.prepare("gyrorts_insert_track_fix",
+             "INSERT INTO target_track (target, t, updated_by, seq, northing, easting, height,"
+             " latitude, longitude, ellipsoidal_height, covariance, velocity, stations, geom)"
+             " VALUES ($1, " +
+                 micros_to_timestamptz("$2::bigint") +
+                 ", $3, $4, $5::float8, $6::float8, $7::float8,"
+                 // Not known (NaN): NULL.
+                 " NULLIF($8::float8, 'NaN'), NULLIF($9::float8, 'NaN'),"
+                 " NULLIF($10::float8, 'NaN'), $11::float8[], $12::float8[], $13::text[],"
+                 " ST_SetSRID(ST_MakePoint($6::float8, $5::float8, $7::float8), " +
+                 std::to_string(srid) + ")) ON CONFLICT DO NOTHING");
 }
 
 batch_result db_sink::write(std::span<const service::fix> fixes,
                             std::span<const service::station_event> events,
-                            std::span<const service::setup_record> setups) {
+                            std::span<const service::setup_record> setups,
+                            std::span<const service::target_fix> tracks) {
   batch_result out;
   pqxx::work tx(c_);
   if (!fixes.empty()) {
@@ -340,6 +367,17 @@ batch_result db_sink::write(std::span<const service::fix> fixes,
         format_double_array(s.covariance), valid_utf8(s.method), residuals, format_double(s.sigma0),
         valid_utf8(s.quality), face, s.control_points_version, s.gyro_calibration);
     out.setups_inserted += static_cast<std::uint64_t>(r.affected_rows());
+  }
+  for (const auto& t : tracks) {
+    std::vector<std::string> stations;
+    for (const auto& s : t.stations) stations.push_back(valid_utf8(s));
+    const pqxx::result r = tx.exec_prepared(
+        "gyrorts_insert_track_fix", valid_utf8(t.target), to_micros(t.t), valid_utf8(t.updated_by),
+        t.seq, format_double(t.position.northing), format_double(t.position.easting),
+        format_double(t.position.height), format_double(t.geodetic.latitude),
+        format_double(t.geodetic.longitude), format_double(t.geodetic.ellipsoidal_height),
+        format_double_array(t.covariance), format_double_array(t.velocity), text_array(stations));
+    out.track_fixes_inserted += static_cast<std::uint64_t>(r.affected_rows());
   }
   tx.commit();
   return out;

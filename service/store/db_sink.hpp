@@ -5,6 +5,7 @@
 #include "service/fix.hpp"
 #include "service/setup_record.hpp"
 #include "service/station_event.hpp"
+#include "service/target_fix.hpp"
 
 #include <pqxx/pqxx>
 
@@ -20,6 +21,7 @@ struct batch_result {
   std::uint64_t fixes_ignored = 0;  // already stored (same station and seq)
   std::uint64_t events_inserted = 0;
   std::uint64_t setups_inserted = 0;
+  std::uint64_t track_fixes_inserted = 0;  // fused tracks' fixes
 };
 
 // The SRID of fixes.geom (0 when the column has none yet).
@@ -56,7 +58,8 @@ class db_sink {
   // One transaction; throws pqxx exceptions (the caller keeps the batch and retries later).
   batch_result write(std::span<const service::fix> fixes,
                      std::span<const service::station_event> events = {},
-                     std::span<const service::setup_record> setups = {});
+                     std::span<const service::setup_record> setups = {},
+                     std::span<const service::target_fix> tracks = {});
 
  private:
   pqxx::connection& c_;

@@ -84,7 +84,7 @@ fix_writer::~fix_writer() {
 }
 
 bool fix_writer::full_locked() const {
-  return queue_.fixes.size() + queue_.events.size() + queue_.setups.size() >= opt_.queue_capacity;
+  return queue_.size() >= opt_.queue_capacity;
 }
 
 void fix_writer::overflow(const journal_entry& entry) {
@@ -131,6 +131,16 @@ void fix_writer::submit(service::setup_record s) {
     return;
   }
   queue_.setups.push_back(std::move(s));
+}
+
+void fix_writer::submit(service::target_fix t) {
+  std::unique_lock lk(m_);
+  if (stopping_ || full_locked()) {
+    lk.unlock();
+    overflow(journal_entry(std::move(t)));
+    return;
+  }
+  queue_.tracks.push_back(std::move(t));
 }
 
 void fix_writer::stop() {
@@ -185,7 +195,7 @@ bool fix_writer::write_to_db(const batch& b, bool replayed) {
     set_error(std::string("cannot save the seq ceiling: ") + e.what());
   }
   try {
-    const batch_result r = conn_->sink().write(b.fixes, b.events, b.setups);
+    const batch_result r = conn_->sink().write(b.fixes, b.events, b.setups, b.tracks);
     (replayed ? rows_replayed_ : rows_committed_).fetch_add(r.fixes_inserted);
     rows_duplicate_.fetch_add(r.fixes_ignored);
     events_committed_.fetch_add(r.events_inserted);
@@ -207,9 +217,9 @@ void fix_writer::write_to_journal(const batch& b) {
     set_error(std::string("cannot save the seq ceiling: ") + e.what());
   }
   try {
-    journal_.append(b.fixes, b.events, b.setups);
+    journal_.append(b.fixes, b.events, b.setups, b.tracks);
   } catch (const std::exception& e) {
-    lost_.fetch_add(b.fixes.size() + b.events.size() + b.setups.size());
+    lost_.fetch_add(b.size());
     set_error(std::string("journal write failed, records lost: ") + e.what());
   }
 }
@@ -242,7 +252,8 @@ bool fix_writer::replay_journal() {
       if (auto* s = std::get_if<service::setup_record>(&entry))
         chunk.setups.push_back(std::move(*s));
       const bool last = i + 1 == contents.entries.size();
-      const std::size_t n = chunk.fixes.size() + chunk.events.size() + chunk.setups.size();
+      if (auto* t = std::get_if<service::target_fix>(&entry)) chunk.tracks.push_back(std::move(*t));
+      const std::size_t n = chunk.size();
       if (n >= opt_.replay_rows || (last && n > 0)) {
         if (!write_to_db(chunk, true)) return false;
         chunk.clear();
@@ -340,7 +351,7 @@ writer_stats fix_writer::stats() const {
   s.db_up = db_up_.load();
   {
     const std::lock_guard lk(m_);
-    s.queue_depth = queue_.fixes.size() + queue_.events.size() + queue_.setups.size();
+    s.queue_depth = queue_.size();
   }
   s.queue_capacity = opt_.queue_capacity;
   s.submitted = submitted_.load();

@@ -7,6 +7,7 @@
 #include "service/station_event.hpp"
 #include "service/store/journal.hpp"
 #include "service/store/seq_ceiling.hpp"
+#include "service/target_fix.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -81,6 +82,7 @@ class fix_writer {
   void submit(service::fix f);
   void submit(service::station_event e);
   void submit(service::setup_record s);
+  void submit(service::target_fix t);  // a fused track's fix
 
   // Writes what is queued (to the database, or to the journal when it is down), fsyncs the
   // journal and joins the thread. Records submitted afterwards go straight to the journal.
@@ -107,11 +109,16 @@ class fix_writer {
     std::vector<service::fix> fixes;
     std::vector<service::station_event> events;
     std::vector<service::setup_record> setups;
-    bool empty() const { return fixes.empty() && events.empty() && setups.empty(); }
+    std::vector<service::target_fix> tracks;
+    std::size_t size() const {
+      return fixes.size() + events.size() + setups.size() + tracks.size();
+    }
+    bool empty() const { return size() == 0; }
     void clear() {
       fixes.clear();
       events.clear();
       setups.clear();
+      tracks.clear();
     }
   };
   class connection_state;

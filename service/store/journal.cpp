@@ -168,12 +168,14 @@ void journal::write_locked(const std::string& bytes, std::uint64_t records) {
 
 void journal::append(std::span<const service::fix> fixes,
                      std::span<const service::station_event> events,
-                     std::span<const service::setup_record> setups) {
+                     std::span<const service::setup_record> setups,
+                     std::span<const service::target_fix> tracks) {
   std::string bytes;
   for (const auto& f : fixes) encode_record(f, bytes);
   for (const auto& e : events) encode_record(e, bytes);
   for (const auto& s : setups) encode_record(s, bytes);
-  const std::uint64_t n = fixes.size() + events.size() + setups.size();
+  for (const auto& t : tracks) encode_record(t, bytes);
+  const std::uint64_t n = fixes.size() + events.size() + setups.size() + tracks.size();
   if (n == 0) return;
   const std::lock_guard lk(m_);
   write_locked(bytes, n);

@@ -51,7 +51,8 @@ class journal {
   // once the active one exceeds max_segment_bytes). Not durable until sync().
   void append(std::span<const service::fix> fixes,
               std::span<const service::station_event> events = {},
-              std::span<const service::setup_record> setups = {});
+              std::span<const service::setup_record> setups = {},
+              std::span<const service::target_fix> tracks = {});
   void append(std::span<const journal_entry> entries);
 
   // fsync of the active segment (and of the directory after a segment was created).

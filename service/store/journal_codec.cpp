@@ -191,6 +191,32 @@ std::optional<journal_entry> decode_setup(reader& r, bool with_face) {
   return journal_entry(std::move(s));
 }
 
+// Stations of a fused fix in the journal: at most this many, each cut to this many bytes (so that
+// the record stays far below max_record_body).
+constexpr std::uint32_t max_journal_stations = 64;
+constexpr std::size_t max_journal_station_id = 256;
+
+std::optional<journal_entry> decode_target_fix(reader& r) {
+  service::target_fix f;
+  f.target = r.str();
+  f.seq = r.i64();
+  f.t = r.time();
+  f.position.northing = r.f64();
+  f.position.easting = r.f64();
+  f.position.height = r.f64();
+  f.geodetic.latitude = r.f64();
+  f.geodetic.longitude = r.f64();
+  f.geodetic.ellipsoidal_height = r.f64();
+  for (auto& c : f.covariance) c = r.f64();
+  for (auto& c : f.velocity) c = r.f64();
+  const std::uint32_t n = r.u32();
+  if (!r.ok() || n > max_journal_stations) return std::nullopt;
+  for (std::uint32_t i = 0; i < n; ++i) f.stations.push_back(r.str());
+  f.updated_by = r.str();
+  if (!r.ok()) return std::nullopt;
+  return journal_entry(std::move(f));
+}
+
 }  // namespace
 
 std::uint32_t crc32(std::string_view bytes, std::uint32_t seed) {
@@ -274,6 +300,28 @@ void encode_record(const service::setup_record& s, std::string& out) {
   });
 }
 
+void encode_record(const service::target_fix& f, std::string& out) {
+  frame(out, record_type::target_fix, [&] {
+    put_str(out, f.target);
+    put_i64(out, f.seq);
+    put_time(out, f.t);
+    put_f64(out, f.position.northing);
+    put_f64(out, f.position.easting);
+    put_f64(out, f.position.height);
+    put_f64(out, f.geodetic.latitude);
+    put_f64(out, f.geodetic.longitude);
+    put_f64(out, f.geodetic.ellipsoidal_height);
+    for (const double c : f.covariance) put_f64(out, c);
+    for (const double c : f.velocity) put_f64(out, c);
+    const auto n =
+        static_cast<std::uint32_t>(std::min<std::size_t>(f.stations.size(), max_journal_stations));
+    put_u32(out, n);
+    for (std::uint32_t i = 0; i < n; ++i)
+      put_str(out, f.stations[i].substr(0, max_journal_station_id));
+    put_str(out, f.updated_by.substr(0, max_journal_station_id));
+  });
+}
+
 void encode_record(const journal_entry& entry, std::string& out) {
   std::visit([&](const auto& value) { encode_record(value, out); }, entry);
 }
@@ -303,6 +351,9 @@ std::optional<decoded_record> decode_record(std::string_view bytes) {
       break;
     case record_type::setup_face:
       entry = decode_setup(r, true);
+      break;
+    case record_type::target_fix:
+      entry = decode_target_fix(r);
       break;
     default:
       return std::nullopt;

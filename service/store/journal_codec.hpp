@@ -1,10 +1,11 @@
 // journal_codec.hpp: the journal's binary record format (length, CRC-32, type, payload) for fixes,
-// station events and set-ups.
+// station events, set-ups and the fused tracks' fixes.
 #pragma once
 
 #include "service/fix.hpp"
 #include "service/setup_record.hpp"
 #include "service/station_event.hpp"
+#include "service/target_fix.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -28,7 +29,9 @@ inline constexpr std::size_t journal_header_size = 16;
 // written as type 5: type 3's first payload (through `quality`), the face (a string), then the
 // control point version and the gyro calibration (i64 each). Type 3 records are still read, with
 // or without those two trailing numbers (earlier releases wrote them, or not), with face "{}".
-// A body longer than this is corrupt.
+// Type 6, a fused track's fix: target, seq, epoch, position, geodetic position, covariance,
+// velocity, the stations (u32 count, each a string) and the updating station. A body longer than
+// this is corrupt.
 inline constexpr std::size_t record_prefix_size = 8;
 inline constexpr std::uint32_t max_record_body = 1u << 20;
 // Each string is cut to this many bytes in the journal, so that a record (at most five strings)
@@ -44,10 +47,12 @@ enum class record_type : std::uint8_t {
   event = 2,
   setup = 3,
   fix_geodetic = 4,
-  setup_face = 5
+  setup_face = 5,
+  target_fix = 6
 };
 
-using journal_entry = std::variant<service::fix, service::station_event, service::setup_record>;
+using journal_entry =
+    std::variant<service::fix, service::station_event, service::setup_record, service::target_fix>;
 
 std::string journal_header();
 bool is_journal_header(std::string_view bytes);
@@ -56,6 +61,7 @@ bool is_journal_header(std::string_view bytes);
 void encode_record(const service::fix& f, std::string& out);
 void encode_record(const service::station_event& e, std::string& out);
 void encode_record(const service::setup_record& s, std::string& out);
+void encode_record(const service::target_fix& f, std::string& out);
 void encode_record(const journal_entry& entry, std::string& out);
 
 // Decodes the record at the start of `bytes`. Returns the entry and the bytes it used, or nothing

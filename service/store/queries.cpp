@@ -3,6 +3,8 @@
 
 #include "service/store/pg_util.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -128,6 +130,42 @@ std::vector<service::fix> query_client::track(const track_query& q) {
     std::vector<service::fix> out;
     for (const auto& row : tx.exec_params(sql, pqxx::prepare::make_dynamic_params(params)))
       out.push_back(to_fix(row));
+    return out;
+  });
+}
+
+std::vector<service::target_fix> query_client::target_track(const track_query& q) {
+  std::vector<std::string> params{q.target};
+  std::string where = "target = $1";
+  if (q.from) {
+    params.push_back(std::to_string(to_micros(*q.from)));
+    where += " AND t >= " + micros_to_timestamptz("$" + std::to_string(params.size()) + "::bigint");
+  }
+  if (q.to) {
+    params.push_back(std::to_string(to_micros(*q.to)));
+    where += " AND t <= " + micros_to_timestamptz("$" + std::to_string(params.size()) + "::bigint");
+  }
+  const std::string sql = "SELECT target, seq, " + timestamptz_to_micros("t") +
+                          ", northing, easting, height, latitude, longitude, ellipsoidal_height,"
+                          " array_to_string(covariance, ','), array_to_string(velocity, ','),"
+                          " array_to_json(stations)::text, updated_by FROM target_track WHERE " +
+                          where + " ORDER BY t, updated_by LIMIT " + std::to_string(q.limit);
+  return impl_->run([&](pqxx::transaction_base& tx) {
+    std::vector<service::target_fix> out;
+    for (const auto& r : tx.exec_params(sql, pqxx::prepare::make_dynamic_params(params))) {
+      service::target_fix f;
+      f.target = r[0].as<std::string>();
+      f.seq = r[1].as<std::int64_t>();
+      f.t = from_micros(r[2].as<std::int64_t>());
+      f.position = {num(r[3]), num(r[4]), num(r[5])};
+      f.geodetic = {num_or_nan(r[6]), num_or_nan(r[7]), num_or_nan(r[8])};
+      parse_array(r[9], f.covariance);
+      parse_array(r[10], f.velocity);
+      for (const auto& s : nlohmann::json::parse(r[11].as<std::string>()))
+        f.stations.push_back(s.get<std::string>());
+      f.updated_by = r[12].as<std::string>();
+      out.push_back(std::move(f));
+    }
     return out;
   });
 }

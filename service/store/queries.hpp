@@ -6,6 +6,7 @@
 #include "service/setup_record.hpp"
 #include "service/station_event.hpp"
 #include "service/store/store_error.hpp"
+#include "service/target_fix.hpp"
 
 #include <chrono>
 #include <cstddef>
@@ -39,6 +40,8 @@ class query_client {
   query_client& operator=(const query_client&) = delete;
 
   std::vector<service::fix> track(const track_query& q);
+  // The fused track of q.target (q.station is not used), oldest first.
+  std::vector<service::target_fix> target_track(const track_query& q);
   // A GeoJSON FeatureCollection (text) of the same fixes, built by ST_AsGeoJSON: Point
   // [easting, northing, height] in the stored CRS (named in "crs" as EPSG:srid when it has one);
   // properties station, target, seq, setup_id, measured_at (ISO 8601), northing, easting, height,

@@ -126,6 +126,23 @@ TEST(fix_hub, filters_by_station_and_target_but_passes_state_of_the_station) {
   EXPECT_EQ(got[1]->station, "s1");
 }
 
+TEST(fix_hub, target_frames_are_matched_on_the_target_only_and_not_kept_for_replay) {
+  boost::asio::io_context io;
+  fix_hub hub;
+  auto by_station = hub.subscribe(io.get_executor(), {"s1", ""});
+  auto by_target = hub.subscribe(io.get_executor(), {"", "t2"});
+  hub.publish_target("t1", clock::now(), R"({"type":"target","target":"t1"})");
+  hub.publish_target("t2", clock::now(), R"({"type":"target","target":"t2"})");
+  const auto a = drain(io, by_station, 2);
+  ASSERT_EQ(a.size(), 2u);  // a fused track belongs to no one station
+  EXPECT_EQ(a[0]->type, stream_frame::kind::target);
+  const auto b = drain(io, by_target, 1);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0]->target, "t2");
+  EXPECT_EQ(b[0]->text, R"({"type":"target","target":"t2"})");
+  EXPECT_FALSE(hub.replay("", "t2", 0).has_value());
+}
+
 TEST(fix_hub, replay_from_memory_and_coverage) {
   fix_hub hub({/*ring_capacity=*/5, /*subscriber_queue=*/8});
   EXPECT_FALSE(hub.replay("s1", "", 0).has_value());  // nothing known: ask the store

@@ -307,6 +307,26 @@ boost::asio::awaitable<result<std::vector<service::setup_record>>> memory_backen
   co_return out;
 }
 
+void memory_backend::record_target_fix(const service::target_fix& value) {
+  const std::lock_guard lock(mutex_);
+  target_track_.push_back(value);
+}
+
+boost::asio::awaitable<result<std::vector<service::target_fix>>> memory_backend::target_track(
+    const track_query& query) {
+  const std::lock_guard lock(mutex_);
+  if (!database_up_) co_return failure{errc::db_unavailable, "the database is down"};
+  if (!has_target_locked(query.target)) {
+    co_return failure{errc::unknown_target, "unknown target '" + query.target + "'"};
+  }
+  std::vector<service::target_fix> out;
+  for (const auto& f : target_track_)
+    if (f.target == query.target && (!query.from || f.t >= *query.from) &&
+        (!query.to || f.t <= *query.to) && out.size() < query.limit)
+      out.push_back(f);
+  co_return out;
+}
+
 boost::asio::awaitable<result<std::vector<service::fix>>> memory_backend::tracks(
     const track_query& query) {
   const std::lock_guard lock(mutex_);

@@ -30,6 +30,8 @@ class memory_backend : public backend {
   void store_only(const service::fix& value);
   std::vector<service::fix> stored();
   std::size_t fixes_since_calls() const;
+  // Into the "database" of fused tracks.
+  void record_target_fix(const service::target_fix& value);
 
   // backend
   health_view health() override;
@@ -49,6 +51,8 @@ class memory_backend : public backend {
   boost::asio::awaitable<result<std::vector<service::setup_record>>> setups(
       std::optional<std::string> station) override;
   boost::asio::awaitable<result<std::vector<service::fix>>> tracks(
+      const track_query& query) override;
+  boost::asio::awaitable<result<std::vector<service::target_fix>>> target_track(
       const track_query& query) override;
   boost::asio::awaitable<result<nlohmann::json>> analysis(const analysis_query& query) override;
   boost::asio::awaitable<result<std::vector<service::fix>>> fixes_since(std::string_view station,
@@ -79,6 +83,7 @@ class memory_backend : public backend {
   nlohmann::json targets_;
   std::map<std::string, nlohmann::json, std::less<>> versions_;  // kind -> array
   std::vector<service::fix> database_;
+  std::vector<service::target_fix> target_track_;
   std::vector<service::setup_record> setups_;
   command_request last_command_;
   std::size_t fixes_since_calls_ = 0;

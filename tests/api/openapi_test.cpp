@@ -106,7 +106,9 @@ TEST(openapi, the_running_server_has_every_documented_route) {
   for (const auto& [path, item] : document()["paths"].items()) {
     for (const auto& [method, op] : item.items()) {
       std::string target = std::string(api_prefix) + path;
-      if (const auto at = target.find("{id}"); at != std::string::npos) target.replace(at, 4, "s1");
+      // {id}: a station, or a target under /targets.
+      if (const auto at = target.find("{id}"); at != std::string::npos)
+        target.replace(at, 4, path.starts_with("/targets/") ? "t1" : "s1");
       std::string body;
       if (method == "post") body = R"({"command":"reset"})";
       if (method == "put") {  // what is there now, so that later checks still find t1

@@ -167,5 +167,50 @@ TEST_F(rest, setups_all_and_per_station) {
   EXPECT_EQ(get("/setups?station=zz").status, 404u);
 }
 
+TEST_F(rest, the_fused_track_of_a_target) {
+  service::target_fix f;
+  f.target = "t1";
+  f.seq = 7;
+  f.t = std::chrono::sys_days(std::chrono::year(2026) / 12 / 20) + std::chrono::hours(1);
+  f.position = {4000100.5, 500050.25, -420.0};
+  f.geodetic = {36.1, std::nan(""), -400.0};
+  f.covariance = {9e-6, 0, 0, 0, 16e-6, 0, 0, 0, 4e-6};
+  f.velocity = {0.25, 0.0, -0.01};
+  f.stations = {"s1", "s2"};
+  f.updated_by = "s2";
+  server.backend().record_target_fix(f);
+  auto later = f;
+  later.seq = 8;
+  later.t += std::chrono::seconds(10);
+  server.backend().record_target_fix(later);
+
+  auto r = get("/targets/t1/track");
+  ASSERT_EQ(r.status, 200u) << r.body;
+  const auto doc = r.json();
+  EXPECT_EQ(doc["target"], "t1");
+  ASSERT_EQ(doc["fixes"].size(), 2u);
+  const auto& j = doc["fixes"][0];
+  EXPECT_EQ(j["type"], "target");
+  EXPECT_EQ(j["seq"], 7);
+  EXPECT_EQ(j["t"], "2026-12-20T01:00:00.000000Z");
+  EXPECT_EQ(j["northing"], 4000100.5);
+  EXPECT_TRUE(j["longitude"].is_null());  // not known
+  EXPECT_NEAR(j["sigma"]["northing"].get<double>(), 0.003, 1e-12);
+  EXPECT_NEAR(j["sigma"]["easting"].get<double>(), 0.004, 1e-12);
+  EXPECT_NEAR(j["sigma"]["horizontal"].get<double>(), 0.005, 1e-12);  // sqrt(9e-6 + 16e-6)
+  EXPECT_EQ(j["stations"], nlohmann::json::array({"s1", "s2"}));
+  EXPECT_EQ(j["updated_by"], "s2");
+
+  EXPECT_EQ(get("/targets/t1/track?from=2026-12-20T01:00:05Z").json()["fixes"].size(), 1u);
+  EXPECT_EQ(get("/targets/t1/track?limit=1").json()["fixes"].size(), 1u);
+  EXPECT_EQ(get("/targets/t2/track").json()["fixes"].size(), 0u);
+  const auto unknown = get("/targets/zz/track");
+  EXPECT_EQ(unknown.status, 404u);
+  EXPECT_NE(unknown.body.find("zz"), std::string::npos);
+  EXPECT_EQ(get("/targets/t1/track?from=yesterday").status, 400u);
+  server.backend().set_database_up(false);
+  EXPECT_EQ(get("/targets/t1/track").status, 503u);
+}
+
 }  // namespace
 }  // namespace gyrorts::api::testing

@@ -124,6 +124,22 @@ TEST(MqttConfig, StationIdsNameTopicLevelsWhenThereIsMqtt) {
   EXPECT_EQ(error_of(doc), "<no error>");  // without MQTT the id is no topic
 }
 
+TEST(MqttConfig, ASharedTargetsIdNamesItsFusedTopic) {
+  auto doc = minimal();
+  doc["stations"][0]["id"] = "target";
+  EXPECT_EQ(error_of(doc), "/stations/0/id");  // the level of the fused tracks' topics
+  doc["stations"][0]["id"] = "face-1";
+  auto second = doc["stations"][0];
+  second["id"] = "face-2";
+  doc["stations"].push_back(second);
+  doc["targets"][0]["id"] = "shearer/1";
+  doc["stations"][0]["targets"][0] = "shearer/1";
+  doc["stations"][1]["targets"][0] = "shearer/1";
+  EXPECT_EQ(error_of(doc), "/targets/0/id");  // fused by two stations: {prefix}/{site}/target/{id}
+  doc["fusion"] = {{"enabled", false}};
+  EXPECT_EQ(error_of(doc), "<no error>");
+}
+
 TEST(MqttConfig, TheCaFileIsTakenBesideTheConfig) {
   auto doc = minimal();
   doc["mqtt"] = {{"url", "mqtts://broker"}, {"ca_file", "certs/ca.pem"}};

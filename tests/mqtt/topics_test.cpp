@@ -12,6 +12,7 @@ TEST(Topics, TheNamesOfTheDocumentedTable) {
   EXPECT_EQ(t.state("face-1"), "gyrorts/longwall-8/face-1/state");
   EXPECT_EQ(t.status("face-1"), "gyrorts/longwall-8/face-1/status");
   EXPECT_EQ(t.service_status(), "gyrorts/longwall-8/service/status");
+  EXPECT_EQ(t.target("shearer-1"), "gyrorts/longwall-8/target/shearer-1");
   EXPECT_EQ(t.site_filter(), "gyrorts/longwall-8/#");
 }
 

@@ -155,6 +155,56 @@ TEST(Config, ANulCharacterInAStringIsRefusedNamingItsKey) {
   EXPECT_EQ(error_key(doc), "/site/crs");
 }
 
+TEST(Config, TheFusionBlockAndTheTargetsItFuses) {
+  auto doc = minimal();
+  auto c = parse_config(doc);
+  EXPECT_TRUE(c.fusion.enabled);
+  EXPECT_TRUE(c.shared_targets().empty());  // one station: nothing to fuse
+  EXPECT_DOUBLE_EQ(c.fusion.params.reorder_window, 0.3);
+  EXPECT_EQ(c.fusion.params.consistency.alert_after, 6u);
+  auto second = doc["stations"][0];
+  second["id"] = "face-2";
+  doc["stations"].push_back(second);
+  doc["fusion"] = {{"reorder_window_s", 0.5},
+                   {"station_timeout_s", 3.0},
+                   {"max_gap_s", 20.0},
+                   {"process_noise", 0.2},
+                   {"consistency",
+                    {{"pair_window_s", 0.05},
+                     {"chi_square", 11.34},
+                     {"window", 20},
+                     {"alert_after", 10},
+                     {"clear_below", 3}}}};
+  c = parse_config(doc);
+  EXPECT_EQ(c.shared_targets(), std::vector<std::string>{"shearer-1"});
+  EXPECT_DOUBLE_EQ(c.fusion.params.reorder_window, 0.5);
+  EXPECT_DOUBLE_EQ(c.fusion.params.station_timeout, 3.0);
+  EXPECT_DOUBLE_EQ(c.fusion.params.max_gap, 20.0);
+  EXPECT_DOUBLE_EQ(c.fusion.params.process_noise, 0.2);
+  EXPECT_DOUBLE_EQ(c.fusion.params.consistency.pair_window, 0.05);
+  EXPECT_DOUBLE_EQ(c.fusion.params.consistency.threshold, 11.34);
+  EXPECT_EQ(c.fusion.params.consistency.window, 20u);
+  EXPECT_EQ(c.fusion.params.consistency.alert_after, 10u);
+  EXPECT_EQ(c.fusion.params.consistency.clear_below, 3u);
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, nlohmann::json>>{
+           {"/fusion/reorder_window_s", -1.0},
+           {"/fusion/station_timeout_s", 0.0},
+           {"/fusion/enabled", "yes"},
+           {"/fusion/bogus", 1},
+           {"/fusion/consistency/alert_after", 30},  // more than the window
+           {"/fusion/consistency/clear_below", 11},  // more than alert_after
+       }) {
+    auto d = doc;
+    const auto last = key.rfind('/');
+    const std::string name = key.substr(last + 1);
+    if (key.starts_with("/fusion/consistency/"))
+      d["fusion"]["consistency"][name] = bad;
+    else
+      d["fusion"][name] = bad;
+    EXPECT_EQ(error_key(d), key) << key;
+  }
+}
+
 TEST(Config, ShippedConfigsLoad) {
   for (const char* name : {"demo-face.json", "paper-2023.json"}) {
     const std::string path = std::string(GYRORTS_SOURCE_DIR) + "/config/" + name;

@@ -167,6 +167,23 @@ TEST(JournalCodec, SetUpsOfEarlierReleasesAreRead) {
       framed(service::store::record_type::setup, through_quality + two_numbers.substr(0, 8))));
 }
 
+TEST(JournalCodec, AFusedTracksFixRoundTrips) {
+  for (const std::int64_t seq : {1, 2, 3}) {
+    const auto f = make_target_fix("shearer-1", seq);
+    std::string bytes;
+    service::store::encode_record(f, bytes);
+    EXPECT_EQ(static_cast<std::uint8_t>(bytes[8]),
+              static_cast<std::uint8_t>(service::store::record_type::target_fix));
+    const auto decoded = service::store::decode_record(bytes);
+    ASSERT_TRUE(decoded);
+    EXPECT_EQ(decoded->size, bytes.size());
+    expect_same(std::get<service::target_fix>(decoded->entry), f);
+    // Every cut is refused.
+    for (std::size_t n = 0; n < bytes.size(); ++n)
+      EXPECT_FALSE(service::store::decode_record(std::string_view(bytes).substr(0, n))) << n;
+  }
+}
+
 TEST(JournalCodec, EveryTruncationAndEveryFlippedByteIsRejected) {
   std::string rec;
   service::store::encode_record(make_fix("st-1", 7), rec);

@@ -155,6 +155,32 @@ TEST_F(Queries, SetupsByStationOrAll) {
   for (std::size_t i = 1; i < every.size(); ++i) EXPECT_LE(every[i - 1].t, every[i].t);
 }
 
+TEST_F(Queries, TheFusedTrackByTargetAndTimeRangeOldestFirst) {
+  service::store::writer_options o;
+  o.db_url = db.url();
+  o.journal_dir = journal.path();
+  o.srid = 4549;
+  std::vector<service::target_fix> sent;
+  {
+    service::store::fix_writer w(o);
+    for (int i = 20; i >= 1; --i) sent.push_back(make_target_fix("shearer-1", i));
+    sent.push_back(make_target_fix("shearer-2", 5));
+    for (const auto& f : sent) w.submit(f);
+    ASSERT_TRUE(w.wait_idle(10s));
+  }
+  query_client q(db.url());
+  auto query = by_target("shearer-1");
+  query.from = make_target_fix("shearer-1", 5).t;
+  query.to = make_target_fix("shearer-1", 12).t;
+  const auto got = q.target_track(query);
+  ASSERT_EQ(got.size(), 8u);
+  for (std::size_t i = 0; i < got.size(); ++i)
+    expect_same(got[i], make_target_fix("shearer-1", static_cast<std::int64_t>(5 + i)));
+  query.limit = 3;
+  EXPECT_EQ(q.target_track(query).size(), 3u);
+  EXPECT_TRUE(q.target_track(by_target("nobody")).empty());
+}
+
 TEST_F(Queries, AnUnreachableDatabaseIsDbUnavailable) {
   query_client q("postgresql://postgres@127.0.0.1:1/none");
   EXPECT_THROW(q.track(by_target("shearer")), service::store::db_unavailable);

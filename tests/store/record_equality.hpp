@@ -52,6 +52,22 @@ inline void expect_same(const service::station_event& a, const service::station_
 }
 
 // residuals_json is compared by the caller (the database normalises JSON text).
+inline void expect_same(const service::target_fix& a, const service::target_fix& b) {
+  EXPECT_EQ(a.target, b.target);
+  EXPECT_EQ(a.seq, b.seq);
+  EXPECT_EQ(a.t, b.t);
+  EXPECT_EQ(a.position.northing, b.position.northing);
+  EXPECT_EQ(a.position.easting, b.position.easting);
+  EXPECT_EQ(a.position.height, b.position.height);
+  EXPECT_EQ(a.geodetic.latitude, b.geodetic.latitude);
+  EXPECT_EQ(a.geodetic.longitude, b.geodetic.longitude);
+  EXPECT_EQ(a.geodetic.ellipsoidal_height, b.geodetic.ellipsoidal_height);
+  EXPECT_EQ(a.covariance, b.covariance);
+  EXPECT_EQ(a.velocity, b.velocity);
+  EXPECT_EQ(a.stations, b.stations);
+  EXPECT_EQ(a.updated_by, b.updated_by);
+}
+
 inline void expect_same_but_residuals(const service::setup_record& a,
                                       const service::setup_record& b) {
   EXPECT_EQ(a.id, b.id);

@@ -195,6 +195,22 @@ service::station_event make_event(const std::string& station, int i) {
   return e;
 }
 
+service::target_fix make_target_fix(const std::string& target, std::int64_t seq) {
+  service::target_fix f;
+  f.target = target;
+  f.seq = seq;
+  f.t = std::chrono::sys_days(std::chrono::year(2023) / 5 / 17) + 8h +
+        std::chrono::microseconds(50000 * seq);
+  f.position = {3800100.25 + 0.001 * static_cast<double>(seq), 500400.125, -510.5};
+  f.geodetic = {34.3215678901234, 117.0123456789012, -485.25};
+  for (std::size_t i = 0; i < 9; ++i) f.covariance[i] = i % 4 == 0 ? 4e-6 : 1e-7;
+  f.velocity = {0.25, -0.125, 0.0};
+  f.stations = seq % 3 == 0 ? std::vector<std::string>{"st-1"}
+                            : std::vector<std::string>{"st-1", "st \"2\", with \\ and ,"};
+  f.updated_by = seq % 2 == 0 ? "st-1" : "st-2";
+  return f;
+}
+
 service::setup_record make_setup(const std::string& station, std::int64_t id) {
   service::setup_record s;
   s.id = id;

@@ -5,6 +5,7 @@
 #include "service/fix.hpp"
 #include "service/setup_record.hpp"
 #include "service/station_event.hpp"
+#include "service/target_fix.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -75,6 +76,8 @@ std::string run(const std::string& command);
 // times on whole microseconds.
 service::fix make_fix(const std::string& station, std::int64_t seq);
 service::station_event make_event(const std::string& station, int i);
+// A fused track's fix with values derived from (target, seq); stations "st-1" and "st-2".
+service::target_fix make_target_fix(const std::string& target, std::int64_t seq);
 service::setup_record make_setup(const std::string& station, std::int64_t id);
 
 }  // namespace gyrorts::store_test

@@ -154,6 +154,30 @@ TEST_F(Writer, WithoutADatabaseEverythingWaitsInTheJournal) {
   EXPECT_EQ(w.stats().journal_bytes, 0u);
 }
 
+TEST_F(Writer, FusedTracksFixesReachTheirTableThroughTheJournal) {
+  {
+    fix_writer w(options(""));  // no database: into the journal
+    for (int i = 1; i <= 30; ++i) w.submit(make_target_fix("shearer-1", i));
+    w.stop();
+    EXPECT_EQ(w.stats().journal_records, 30u);
+  }
+  EXPECT_EQ(query_value(db.url(), "SELECT count(*) FROM target_track"), "0");
+  fix_writer w(options());
+  for (int i = 31; i <= 40; ++i) w.submit(make_target_fix("shearer-1", i));
+  w.submit(make_target_fix("shearer-1", 40));  // sent again: ignored
+  ASSERT_TRUE(w.wait_idle(20s));
+  EXPECT_EQ(query_value(db.url(), "SELECT count(*) FROM target_track"), "40");
+  // The geometry is the grid position in the configured SRID; the stations array keeps its
+  // quotes, backslashes and commas.
+  EXPECT_EQ(query_value(db.url(),
+                        "SELECT ST_SRID(geom) || ' ' || round(ST_X(geom)::numeric, 3) || ' ' ||"
+                        " round(ST_Y(geom)::numeric, 3) FROM target_track WHERE seq = 1"),
+            "4549 500400.125 3800100.251");
+  EXPECT_EQ(query_value(db.url(), "SELECT stations[2] FROM target_track WHERE seq = 1"),
+            "st \"2\", with \\ and ,");
+  EXPECT_EQ(w.stats().journal_bytes, 0u);
+}
+
 TEST_F(Writer, ATornJournalTailIsIgnoredAndTheRestReplayed) {
   {
     service::store::journal j(journal.path());
