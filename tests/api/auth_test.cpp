@@ -18,7 +18,9 @@ struct probe {
 probe probe_for(const route& r) {
   probe p;
   p.target = std::string(api_prefix) + std::string(r.pattern);
-  if (const auto at = p.target.find("{id}"); at != std::string::npos) p.target.replace(at, 4, "s1");
+  // {id}: a station, or a target under /targets (as the OpenAPI walk does).
+  if (const auto at = p.target.find("{id}"); at != std::string::npos)
+    p.target.replace(at, 4, r.pattern.starts_with("/targets/") ? "t1" : "s1");
   if (r.pattern == "/tracks") p.target += "?target=t1";
   if (r.pattern == "/analysis")
     p.target += "?target=t1&truth_northing=1&truth_easting=2&truth_height=3";
