@@ -1,7 +1,10 @@
 // fusion_sink.cpp: fused fixes to the hub and the other outputs; alerts as events of both stations.
 #include "app/fusion_sink.hpp"
 
+#include "api/metrics.hpp"
 #include "service/fusion/fused_json.hpp"
+
+#include <sstream>
 
 namespace gyrorts::app {
 
@@ -47,6 +50,28 @@ void fusion_sink::emit(const service::fusion::fusion_output& out) {
       e.role = "fusion";
       outputs_.on_event(e);
     }
+}
+
+std::string fusion_sink::metrics_text() const {
+  const auto all = stats();
+  if (all.empty()) return {};
+  std::ostringstream o;
+  const auto family = [&](const char* name, const char* help, auto value_of) {
+    o << "# HELP gyrorts_fused_" << name << " " << help << "\n# TYPE gyrorts_fused_" << name
+      << " counter\n";
+    for (const auto& t : all)
+      o << "gyrorts_fused_" << name << "{target=\"" << api::escape_label(t.target) << "\"} "
+        << value_of(t) << "\n";
+  };
+  family("fixes_total", "station fixes the fused track used",
+         [](const auto& t) { return t.counters.taken; });
+  family("late_total", "station fixes older than the track when they came (not used)",
+         [](const auto& t) { return t.counters.late; });
+  family("rejected_total", "station fixes the fused filter's gate refused",
+         [](const auto& t) { return t.counters.rejected; });
+  family("restarts_total", "times the track started again after a gap",
+         [](const auto& t) { return t.counters.restarts; });
+  return o.str();
 }
 
 void fusion_sink::start(asio::any_io_executor ex, std::chrono::milliseconds period) {

@@ -42,6 +42,8 @@ class fusion_sink {
   void stop();
 
   std::vector<service::fusion::track_stats> stats() const { return tracks_.stats(); }
+  // Prometheus text of the fused tracks' counters (empty when nothing is fused).
+  std::string metrics_text() const;
 
  private:
   void emit(const service::fusion::fusion_output& out);

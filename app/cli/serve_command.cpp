@@ -468,7 +468,7 @@ int serve_command(std::span<char* const> args) {
     return st.queue_depth + st.journal_records;
   };
   sq.metrics = [&] {
-    return service::store::metrics_text(writer.stats());
+    return service::store::metrics_text(writer.stats()) + fusion.metrics_text();
   };
   if (queries) {
     sq.tracks = [&](const api::track_query& q) {

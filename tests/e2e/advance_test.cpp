@@ -78,6 +78,15 @@ void run_advances(bool restart) {
   // The gyro run (300 s of scene time) and the levelling in well under a second each: the test
   // is about the face, not the waits. The scene's advance and noise are the demo's.
   o.scene = {{"time_scale", 1000.0}};
+  // A set-up on the demo's one control point takes its orientation from one north seek, so each
+  // set-up moves every fix of it by about L * sigma_gyro (L: the control point to the shearer,
+  // about 60 m here). With the demo's 15" gyro that is 4.5 mm (sigma), and 1 cm is a 2.2 sigma
+  // bound that about one set-up in 40 misses. The 1 cm asked of every one of 20 set-ups holds at
+  // 3 sigma with a 5" gyro (a precise mine gyro), which this scene has; the rest is the demo's.
+  auto gyro = demo_scene(o.rate_hz, o.static_target)["gyro"];
+  gyro["run_sigma_arcsec"] = 5.0;
+  gyro["reported_sigma_arcsec"] = 5.0;
+  o.scene["gyro"] = gyro;
   single_site site(o);
   const auto scene = scene_of(o);
   const auto expected = scene_advance(scene, site.config);
