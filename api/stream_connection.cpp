@@ -4,6 +4,7 @@
 #include "drivers/spawn_log.hpp"
 #include "drivers/use_tuple.hpp"
 #include "service/hub/fix_json.hpp"
+#include "service/hub/fix_json_writer.hpp"
 
 #include <boost/asio/buffer.hpp>
 #include <boost/asio/co_spawn.hpp>
@@ -193,7 +194,7 @@ asio::awaitable<bool> connection::replay(std::int64_t since, const std::vector<s
         scanned = std::max(scanned, f.seq);
         if (!filter_.target.empty() && f.target != filter_.target) continue;
         if (f.seq <= last) continue;
-        if (!co_await write_frame(service::fix_to_json(f).dump())) co_return false;
+        if (!co_await write_frame(service::fix_json(f))) co_return false;
         last = f.seq;
         state_->counters.replayed_frames.fetch_add(1);
       }

@@ -1,6 +1,7 @@
 // api_bench.cpp: the cost per fix of serialising it and of fanning it out to stream subscribers.
 #include "service/hub/fix_hub.hpp"
 #include "service/hub/fix_json.hpp"
+#include "service/hub/fix_json_writer.hpp"
 
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/detached.hpp>
@@ -25,6 +26,7 @@ service::fix sample_fix() {
   f.measured_at = service::clock::now();
   f.received_at = f.measured_at;
   f.position = {4012345.6789, 501234.5678, -432.1234};
+  f.geodetic = {36.1302929123, 120.1234567891, -412.5123};
   f.covariance = {1.2e-5, 1e-7, 0, 1e-7, 3.4e-5, 0, 0, 0, 5.6e-6};
   f.velocity = {0.012, 0.21, -0.001};
   return f;
@@ -48,7 +50,7 @@ std::vector<std::shared_ptr<service::subscription>> subscribe(service::fix_hub& 
   return subs;
 }
 
-// fix_to_json + dump: the one serialisation per fix.
+// fix_to_json + dump: the nlohmann::json form of the frame (what publish used before the writer).
 void BM_fix_serialise(benchmark::State& state) {
   service::fix f = sample_fix();
   for (auto _ : state) {
@@ -60,6 +62,37 @@ void BM_fix_serialise(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_fix_serialise);
+
+// The writer publish uses: the same bytes (tests/api/fix_json_writer_test.cpp), no JSON tree. The
+// northing changes with every fix so that the doubles are not the same digits each time.
+void BM_fix_json_writer(benchmark::State& state) {
+  service::fix f = sample_fix();
+  for (auto _ : state) {
+    ++f.seq;
+    f.position.northing += 0.000137;
+    f.velocity[0] = static_cast<double>(f.seq % 1000) * 1.3e-4;
+    std::string text = service::fix_json(f);
+    benchmark::DoNotOptimize(text);
+  }
+  state.counters["fixes/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_fix_json_writer);
+
+// The same changing fix through nlohmann::json, for a like-for-like comparison with the writer.
+void BM_fix_serialise_varying(benchmark::State& state) {
+  service::fix f = sample_fix();
+  for (auto _ : state) {
+    ++f.seq;
+    f.position.northing += 0.000137;
+    f.velocity[0] = static_cast<double>(f.seq % 1000) * 1.3e-4;
+    std::string text = service::fix_to_json(f).dump();
+    benchmark::DoNotOptimize(text);
+  }
+  state.counters["fixes/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_fix_serialise_varying);
 
 // publish() on the publisher's thread (what the station strand pays), with N subscribers whose
 // queues are drained outside the timed region.

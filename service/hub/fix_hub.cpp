@@ -3,6 +3,7 @@
 
 #include "drivers/use_tuple.hpp"
 #include "service/hub/fix_json.hpp"
+#include "service/hub/fix_json_writer.hpp"
 
 #include <boost/asio/use_awaitable.hpp>
 
@@ -67,7 +68,7 @@ shared_frame fix_hub::publish(const fix& value) {
   frame->seq = value.seq;
   frame->t = value.measured_at;
   frame->received_at = value.received_at;
-  frame->text = fix_to_json(value).dump();
+  frame->text = fix_json(value);
   const double latency =
       std::max(0.0, std::chrono::duration<double>(clock::now() - value.measured_at).count());
   const auto bucket = static_cast<std::size_t>(

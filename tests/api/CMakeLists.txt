@@ -9,6 +9,7 @@ gyrorts_add_test(api_tests LABEL unit
   SOURCES
     api_unit_test.cpp
     auth_test.cpp
+    fix_json_writer_test.cpp
     hub_test.cpp
     limits_test.cpp
     openapi_test.cpp
