@@ -349,7 +349,8 @@ int serve_command(std::span<char* const> args) {
   if (!config.database.url.empty())
     queries = std::make_unique<service::store::query_client>(config.database.url);
 
-  service::fix_hub hub(service::hub_options{config.api.replay_memory, config.api.stream_queue});
+  service::fix_hub hub(service::hub_options{config.api.replay_memory, config.api.stream_queue,
+                                            config.api.replay_memory_seconds});
   // With two threads or more the stations (instrument links, their jobs) get an I/O context and a
   // thread of their own, and the api (HTTP, the WebSocket fan-out) the others: a burst of stream
   // writes to many clients then never queues ahead of an instrument's reply, and neither context's

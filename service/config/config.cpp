@@ -216,7 +216,12 @@ api_config parse_api(const field_reader& r) {
   a.stream_send_buffer_bytes =
       size("stream_send_buffer_bytes", a.stream_send_buffer_bytes, 0, 1 << 26);
   a.stream_queue = size("stream_queue", a.stream_queue, 1, 1 << 22);
-  a.replay_memory = size("replay_memory", a.replay_memory, 1, 1 << 24);
+  const bool replay_count_given = r.has("replay_memory");
+  const bool replay_span_given = r.has("replay_memory_seconds");
+  a.replay_memory = replay_count_given ? size("replay_memory", 8192, 1, 1 << 24) : 0;
+  a.replay_memory_seconds = std::chrono::seconds(
+      r.integer("replay_memory_seconds", a.replay_memory_seconds.count(), 1, 86400));
+  if (replay_count_given && !replay_span_given) a.replay_memory_seconds = std::chrono::seconds(0);
   a.stream_replay_limit = size("stream_replay_limit", a.stream_replay_limit, 1, 1 << 26);
   a.max_track_limit = size("max_track_limit", a.max_track_limit, 1, 1 << 26);
   a.max_event_limit = size("max_event_limit", a.max_event_limit, 1, 1 << 24);

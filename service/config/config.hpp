@@ -158,7 +158,11 @@ struct api_config {
   std::chrono::milliseconds stream_idle_timeout{60000};
   std::size_t stream_send_buffer_bytes = 0;
   std::size_t stream_queue = 1024;
-  std::size_t replay_memory = 8192;
+  // The replay memory per station (docs/configuration.md): a count of fixes (0: not given) and a
+  // span of measurement epochs (0: none). Neither key given: the span alone; replay_memory alone:
+  // the count alone, as before the span; both: both apply, the tighter wins.
+  std::size_t replay_memory = 0;
+  std::chrono::seconds replay_memory_seconds{300};
   std::size_t stream_replay_limit = 100000;
   std::size_t max_track_limit = 100000;
   std::size_t max_event_limit = 10000;

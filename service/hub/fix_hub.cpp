@@ -1,9 +1,9 @@
-// fix_hub.cpp: one serialisation per fix or event, a ring per station, non-blocking fan-out.
+// fix_hub.cpp: one serialisation per fix or event, a replay memory per station, non-blocking
+// fan-out.
 #include "service/hub/fix_hub.hpp"
 
 #include "drivers/use_tuple.hpp"
 #include "service/hub/fix_json.hpp"
-#include "service/hub/fix_json_writer.hpp"
 
 #include <boost/asio/use_awaitable.hpp>
 
@@ -58,7 +58,33 @@ subscription::offer_result subscription::offer(const shared_frame& frame) {
   return offer_result::full;
 }
 
-fix_hub::fix_hub(hub_options options) : options_(options) {}
+namespace {
+
+std::size_t ring_limit_of(const hub_options& o) {
+  if (o.ring_capacity > 0) return o.ring_capacity;
+  const auto seconds = static_cast<std::size_t>(std::max<std::int64_t>(1, o.ring_span.count()));
+  return seconds * ring_capacity_per_second;
+}
+
+}  // namespace
+
+fix_hub::fix_hub(hub_options options) : options_(options), ring_limit_(ring_limit_of(options)) {}
+
+// Called with mutex_ held.
+void fix_hub::remember(station_ring& ring, const fix& value) {
+  replay_record record;
+  record.values = frame_values_of(value);
+  const auto known = std::find(ring.targets.begin(), ring.targets.end(), value.target);
+  record.target = static_cast<std::uint32_t>(known - ring.targets.begin());
+  if (known == ring.targets.end()) ring.targets.push_back(value.target);
+  ring.records.push_back(record);
+  while (ring.records.size() > ring_limit_) ring.records.pop_front();
+  if (options_.ring_span.count() > 0) {
+    const auto horizon = record.values.measured_at - options_.ring_span;
+    while (ring.records.size() > 1 && ring.records.front().values.measured_at < horizon)
+      ring.records.pop_front();
+  }
+}
 
 shared_frame fix_hub::publish(const fix& value) {
   auto frame = std::make_shared<stream_frame>();
@@ -83,8 +109,7 @@ shared_frame fix_hub::publish(const fix& value) {
   auto it = rings_.find(value.station);
   if (it == rings_.end()) it = rings_.emplace(value.station, station_ring{}).first;
   station_ring& ring = it->second;
-  ring.frames.push_back(shared);
-  while (ring.frames.size() > options_.ring_capacity) ring.frames.pop_front();
+  remember(ring, value);
   ++ring.fixes;
   ring.last_seq = std::max(ring.last_seq, value.seq);
   fan_out(shared);
@@ -142,18 +167,43 @@ std::shared_ptr<subscription> fix_hub::subscribe(boost::asio::any_io_executor ex
 std::optional<std::vector<shared_frame>> fix_hub::replay(std::string_view station,
                                                          std::string_view target,
                                                          std::int64_t since) const {
-  const std::lock_guard lock(mutex_);
-  const auto it = rings_.find(station);
-  if (it == rings_.end()) return std::nullopt;
-  const station_ring& ring = it->second;
+  // The records are copied under the lock and written out after it, so that a replay does not hold
+  // up the stations' publishing for the time it takes to write thousands of frames.
+  std::vector<replay_record> records;
+  std::vector<std::string> targets;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto it = rings_.find(station);
+    if (it == rings_.end()) return std::nullopt;
+    const station_ring& ring = it->second;
+    if (since >= ring.last_seq) return std::vector<shared_frame>{};  // nothing missed
+    if (ring.records.empty() || since < ring.records.front().values.seq - 1) return std::nullopt;
+    const auto first =
+        std::upper_bound(ring.records.begin(), ring.records.end(), since,
+                         [](std::int64_t s, const replay_record& r) { return s < r.values.seq; });
+    std::optional<std::uint32_t> wanted;
+    if (!target.empty()) {
+      const auto known = std::find(ring.targets.begin(), ring.targets.end(), target);
+      if (known == ring.targets.end()) return std::vector<shared_frame>{};
+      wanted = static_cast<std::uint32_t>(known - ring.targets.begin());
+    }
+    for (auto r = first; r != ring.records.end(); ++r) {
+      if (!wanted || r->target == *wanted) records.push_back(*r);
+    }
+    targets = ring.targets;
+  }
   std::vector<shared_frame> out;
-  if (since >= ring.last_seq) return out;  // nothing missed
-  if (ring.frames.empty() || since < ring.frames.front()->seq - 1) return std::nullopt;
-  const auto first =
-      std::upper_bound(ring.frames.begin(), ring.frames.end(), since,
-                       [](std::int64_t s, const shared_frame& frame) { return s < frame->seq; });
-  for (auto f = first; f != ring.frames.end(); ++f) {
-    if (target.empty() || (*f)->target == target) out.push_back(*f);
+  out.reserve(records.size());
+  for (const auto& r : records) {
+    auto frame = std::make_shared<stream_frame>();
+    frame->type = stream_frame::kind::fix;
+    frame->station = std::string(station);
+    frame->target = targets[r.target];
+    frame->seq = r.values.seq;
+    frame->t = r.values.measured_at;
+    frame->received_at = r.values.measured_at;
+    frame->text = fix_json(r.values, frame->station, frame->target);
+    out.push_back(std::move(frame));
   }
   return out;
 }
@@ -189,7 +239,8 @@ hub_stats fix_hub::stats() const {
     s.fixes = ring.fixes;
     s.last_seq = ring.last_seq;
     std::size_t recent = 0;
-    for (auto f = ring.frames.rbegin(); f != ring.frames.rend() && (*f)->t >= horizon; ++f)
+    for (auto r = ring.records.rbegin();
+         r != ring.records.rend() && r->values.measured_at >= horizon; ++r)
       ++recent;
     s.fix_rate_hz = static_cast<double>(recent) / 10.0;
     out.stations.push_back(std::move(s));

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "service/fix.hpp"
+#include "service/hub/fix_json_writer.hpp"
 #include "service/station_event.hpp"
 
 #include <boost/asio/any_io_executor.hpp>
@@ -11,6 +12,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -45,10 +47,19 @@ struct stream_filter {
   bool matches(const stream_frame& frame) const;
 };
 
+// The replay memory keeps, per station, the fixes of the last `ring_span` of measurement epochs
+// and at most `ring_capacity` of them (0: no limit of its own); both limits apply. With neither,
+// ring_capacity_per_second fixes for each second of the span are the count limit, whatever the
+// clocks do.
 struct hub_options {
-  std::size_t ring_capacity = 8192;     // recent fix frames kept per station for `since` replay
+  std::size_t ring_capacity = 0;        // most fixes kept per station for `since` replay; 0: none
   std::size_t subscriber_queue = 1024;  // frames a subscriber may fall behind before it is dropped
+  std::chrono::seconds ring_span{300};  // fixes kept per station, by epoch; 0: no time limit
 };
+
+// The count limit when only a time span is given: 50 fixes a second (a station measures at most at
+// 20 Hz), so that a clock that steps back cannot make the memory grow without bound.
+inline constexpr std::size_t ring_capacity_per_second = 50;
 
 // Latency from measurement epoch to publication, Prometheus-style cumulative buckets (seconds).
 inline constexpr std::array<double, 10> latency_buckets{0.005, 0.01, 0.025, 0.05, 0.1,
@@ -118,7 +129,9 @@ class fix_hub {
   std::shared_ptr<subscription> subscribe(boost::asio::any_io_executor ex, stream_filter filter);
 
   // The fix frames of `station` with seq > since (and of `target`, when not empty), oldest first,
-  // from memory; nullopt when memory does not reach back to `since` (then ask the store).
+  // from memory; nullopt when memory does not reach back to `since` (then ask the store). Each is
+  // written again from what the memory keeps: the same text as the live frame; its received_at is
+  // not kept (it is the epoch).
   std::optional<std::vector<shared_frame>> replay(std::string_view station, std::string_view target,
                                                   std::int64_t since) const;
 
@@ -128,14 +141,23 @@ class fix_hub {
   hub_stats stats() const;
 
  private:
+  // What replay needs of one fix (the values its frame is written from, the target by its index
+  // in the station's list): 136 bytes, where the frame's text is about 550.
+  struct replay_record {
+    fix_frame_values values;
+    std::uint32_t target = 0;
+  };
   struct station_ring {
-    std::deque<shared_frame> frames;
+    std::deque<replay_record> records;
+    std::vector<std::string> targets;  // the station's targets, in the order first seen
     std::uint64_t fixes = 0;
     std::int64_t last_seq = 0;
   };
+  void remember(station_ring& ring, const fix& value);
   void fan_out(const shared_frame& frame);
 
   hub_options options_;
+  std::size_t ring_limit_;  // the count limit in effect
   mutable std::mutex mutex_;
   bool closed_ = false;
   std::map<std::string, station_ring, std::less<>> rings_;

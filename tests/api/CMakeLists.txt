@@ -18,6 +18,11 @@ gyrorts_add_test(api_tests LABEL unit
     stream_test.cpp
   LIBS gyrorts_api_test_support)
 
+# Its own program: it replaces the global operator new with a counting one.
+gyrorts_add_test(hub_memory_tests LABEL unit
+  SOURCES replay_memory_test.cpp
+  LIBS gyrorts_api_test_support)
+
 gyrorts_add_test(api_fuzz_tests LABEL unit
   SOURCES fuzz_test.cpp
   LIBS gyrorts_api_test_support

@@ -141,6 +141,34 @@ TEST(Config, BadValuesNameTheirKey) {
   EXPECT_EQ(error_key(doc), "/stations");
 }
 
+// The replay memory: a time span by default; the older count key alone keeps its meaning; both
+// apply when both are given; a bad value names its key.
+TEST(Config, TheReplayMemoryKeys) {
+  auto doc = minimal();
+  auto c = parse_config(doc);
+  EXPECT_EQ(c.api.replay_memory, 0u);  // no count limit of its own
+  EXPECT_EQ(c.api.replay_memory_seconds, std::chrono::seconds(300));
+  doc["api"] = {{"replay_memory", 1024}};
+  c = parse_config(doc);
+  EXPECT_EQ(c.api.replay_memory, 1024u);
+  EXPECT_EQ(c.api.replay_memory_seconds, std::chrono::seconds(0));  // the count alone
+  doc["api"] = {{"replay_memory_seconds", 60}};
+  c = parse_config(doc);
+  EXPECT_EQ(c.api.replay_memory, 0u);
+  EXPECT_EQ(c.api.replay_memory_seconds, std::chrono::seconds(60));
+  doc["api"] = {{"replay_memory", 500}, {"replay_memory_seconds", 60}};
+  c = parse_config(doc);
+  EXPECT_EQ(c.api.replay_memory, 500u);
+  EXPECT_EQ(c.api.replay_memory_seconds, std::chrono::seconds(60));
+  for (const nlohmann::json& bad : {nlohmann::json(0), nlohmann::json(86401), nlohmann::json(-5),
+                                    nlohmann::json(1.5), nlohmann::json("300")}) {
+    doc["api"] = {{"replay_memory_seconds", bad}};
+    EXPECT_EQ(error_key(doc), "/api/replay_memory_seconds") << bad;
+  }
+  doc["api"] = {{"replay_memory", 0}, {"replay_memory_seconds", 60}};
+  EXPECT_EQ(error_key(doc), "/api/replay_memory");
+}
+
 // A NUL character (which PostgreSQL can store neither in text nor in jsonb) is refused in any
 // string, naming its key: a control point's id, a target's name, a station's id.
 TEST(Config, ANulCharacterInAStringIsRefusedNamingItsKey) {
