@@ -1,6 +1,7 @@
 // connection.hpp: one client connection: HTTP requests, then possibly the WebSocket stream.
 #pragma once
 
+#include "api/batching_stream.hpp"
 #include "api/routes.hpp"
 #include "api/server_state.hpp"
 #include "service/hub/fix_hub.hpp"
@@ -22,7 +23,7 @@
 
 namespace gyrorts::api {
 
-// Live stream frames written in one go at most (they share one watchdog and one TCP push).
+// Live stream frames written in one go at most (they share one watchdog and one write).
 inline constexpr std::size_t stream_batch_max = 256;
 
 using http_request = boost::beast::http::request<boost::beast::http::string_body>;
@@ -62,7 +63,7 @@ class connection : public std::enable_shared_from_this<connection> {
                                       std::map<std::string, std::int64_t>& replayed);
   boost::asio::awaitable<bool> write_frame(const std::string& text);  // under its own watchdog
   boost::asio::awaitable<bool> send_message(const std::string& text);
-  // Live frames (those `replay` already sent skipped) under one watchdog and one TCP push.
+  // Live frames (those `replay` already sent skipped) under one watchdog, in one write.
   boost::asio::awaitable<bool> write_live(const std::vector<service::shared_frame>& batch,
                                           const std::map<std::string, std::int64_t>& replayed);
   boost::asio::awaitable<void> close_stream(const boost::beast::websocket::close_reason& reason);
@@ -72,7 +73,7 @@ class connection : public std::enable_shared_from_this<connection> {
   std::shared_ptr<server_state> state_;
   std::uint64_t id_;
   boost::beast::tcp_stream stream_;
-  std::optional<boost::beast::websocket::stream<boost::beast::tcp_stream>> ws_;
+  std::optional<boost::beast::websocket::stream<batching_stream>> ws_;
   std::shared_ptr<service::subscription> sub_;
   service::stream_filter filter_;
   phase phase_ = phase::reading;

@@ -16,10 +16,6 @@
 #include <boost/beast/websocket/error.hpp>
 #include <boost/beast/websocket/stream.hpp>
 
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <sys/socket.h>
-
 #include <algorithm>
 #include <limits>
 #include <vector>
@@ -50,29 +46,6 @@ bool has_target(const nlohmann::json& targets, std::string_view id) {
     return t.is_object() && it != t.end() && it->is_string() && it->get<std::string>() == id;
   });
 }
-
-// TCP_CORK for the lifetime of a batch: the frames are pushed to the client together when it is
-// lifted (Linux; elsewhere, and when setting it fails, every frame goes out on its own).
-class tcp_cork {
- public:
-  tcp_cork(asio::ip::tcp::socket& socket, bool enable) : socket_(enable ? &socket : nullptr) {
-    set(1);
-  }
-  ~tcp_cork() { set(0); }
-  tcp_cork(const tcp_cork&) = delete;
-  tcp_cork& operator=(const tcp_cork&) = delete;
-
- private:
-  void set(int on) {
-#ifdef TCP_CORK
-    if (socket_ && socket_->is_open())
-      (void)::setsockopt(socket_->native_handle(), IPPROTO_TCP, TCP_CORK, &on, sizeof on);
-#else
-    (void)on;
-#endif
-  }
-  asio::ip::tcp::socket* socket_;
-};
 
 }  // namespace
 
@@ -147,8 +120,8 @@ asio::awaitable<void> connection::serve_stream(http_request req, const request_t
   }
 
   // Live frames, in batches: whatever queued up while the last batch was being written goes out
-  // under one watchdog and one corked TCP push, so a burst of fixes costs one wake-up of the client
-  // instead of one per frame.
+  // under one watchdog and in one write, so a burst of fixes costs one system call and one wake-up
+  // of the client instead of one per frame.
   std::vector<service::shared_frame> batch;
   batch.reserve(stream_batch_max);
   while (ok && !peer_closed_) {
@@ -244,17 +217,35 @@ asio::awaitable<bool> connection::send_message(const std::string& text) {
 asio::awaitable<bool> connection::write_live(const std::vector<service::shared_frame>& batch,
                                              const std::map<std::string, std::int64_t>& replayed) {
   auto timer = watchdog(co_await asio::this_coro::executor);
-  const tcp_cork cork(beast::get_lowest_layer(*ws_).socket(), batch.size() > 1);
+  // More than one: the messages are held and go to the socket in one write (one system call, one
+  // TCP push) instead of one each.
+  const bool hold = batch.size() > 1;
+  if (hold) ws_->next_layer().hold();
+  const auto skipped = [&](const service::stream_frame& frame) {
+    if (frame.type != service::stream_frame::kind::fix) return false;
+    const auto it = replayed.find(frame.station);
+    return it != replayed.end() && frame.seq <= it->second;
+  };
   bool ok = true;
+  std::size_t sent = 0;
   for (const auto& frame : batch) {
-    const bool is_fix = frame->type == service::stream_frame::kind::fix;
-    if (is_fix) {
-      const auto it = replayed.find(frame->station);
-      if (it != replayed.end() && frame->seq <= it->second) continue;
-    }
+    if (skipped(*frame)) continue;
     ok = co_await send_message(frame->text);
     if (!ok) break;
-    if (is_fix) state_->counters.record_stream_latency(service::clock::now() - frame->received_at);
+    ++sent;
+  }
+  if (hold) {
+    const boost::system::error_code ec = co_await ws_->next_layer().flush();
+    if (ec) ok = false;
+  }
+  // The latency to the frame handed to the socket: after the write.
+  const auto now = service::clock::now();
+  for (const auto& frame : batch) {
+    if (sent == 0) break;
+    if (skipped(*frame)) continue;
+    --sent;
+    if (ok && frame->type == service::stream_frame::kind::fix)
+      state_->counters.record_stream_latency(now - frame->received_at);
   }
   timer.cancel();
   co_return ok;

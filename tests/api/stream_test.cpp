@@ -86,6 +86,35 @@ TEST(stream, auth_by_header_or_access_token_and_refusals) {
   EXPECT_EQ(ws_client(anonymous.port(), "/api/v1/stream", "nope").handshake_status(), 401u);
 }
 
+// A burst: the frames that queue up while one batch is written go out together in one write; each
+// is still its own message, in order, with the hub's text, and the stream closes cleanly after.
+TEST(stream, a_burst_arrives_whole_and_in_order_message_by_message) {
+  running_server server(test_config(), {/*ring_capacity=*/0, /*subscriber_queue=*/8192,
+                                        /*ring_span=*/std::chrono::seconds(300)});
+  ws_client ws(server.port(), "/api/v1/stream", viewer_token);
+  ASSERT_EQ(ws.handshake_status(), 101u);
+  wait_for_clients(server, 1);
+  constexpr int n = 3000;
+  std::thread publisher([&] {
+    for (int seq = 1; seq <= n; ++seq)
+      server.backend().record(memory_backend::make_fix("s1", "t1", seq));
+  });
+  int got = 0;
+  for (int seq = 1; seq <= n; ++seq) {
+    const auto m = ws.read();
+    if (!m) break;
+    ASSERT_EQ(*m, service::fix_to_json(memory_backend::make_fix("s1", "t1", seq)));
+    ++got;
+  }
+  publisher.join();
+  EXPECT_EQ(got, n);
+  EXPECT_EQ(server.backend().hub().stats().dropped, 0u);
+  ws.close();  // the close handshake, after the held writes
+  for (int i = 0; i < 400 && server.backend().hub().stats().subscribers > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(server.backend().hub().stats().subscribers, 0u);
+}
+
 TEST(stream, since_replays_from_memory_then_goes_live_without_duplicates) {
   running_server server;
   for (int seq = 1; seq <= 10; ++seq)
