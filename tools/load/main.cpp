@@ -98,6 +98,7 @@ int run(const load_options& o) {
   co.ports = farm.ports();
   co.journal_dir = work / "journal";
   co.replay_memory = o.replay_memory;
+  co.replay_memory_seconds = o.replay_memory_seconds;
   co.stream_queue = o.stream_queue;
   endpoint at = o.service ? split(*o.service) : endpoint{"127.0.0.1", free_port()};
   co.listen = at.host + ":" + std::to_string(at.port);
@@ -251,6 +252,9 @@ int run(const load_options& o) {
               {"service_threads", o.threads},
               {"replay_memory", o.replay_memory ? nlohmann::ordered_json(*o.replay_memory)
                                                 : nlohmann::ordered_json("default")},
+              {"replay_memory_seconds", o.replay_memory_seconds
+                                            ? nlohmann::ordered_json(*o.replay_memory_seconds)
+                                            : nlohmann::ordered_json("default")},
               {"hardware_threads", std::thread::hardware_concurrency()},
               {"started_service", serve != nullptr},
               {"serve_exit", serve_exit}};

@@ -15,7 +15,8 @@ const char* const usage_text =
     "  [--stations N] [--rate HZ] [--clients M] [--duration S] [--warmup S]\n"
     "  [--latency-ms MS] [--db URL | --no-db] [--service HOST:PORT]\n"
     "  [--sim-port-base P] [--write-config FILE] [--replay-memory N]\n"
-    "  [--stream-queue N] [--threads T] [--setup-timeout S] [--work DIR]\n"
+    "  [--replay-memory-seconds S] [--stream-queue N] [--threads T] [--setup-timeout S] [--work "
+    "DIR]\n"
     "  [--scene FILE] [--base-config FILE] [--gyrorts BIN] [--pg-script FILE]\n"
     "  [--sample-interval S] [--json FILE] [--check] [-h|--help] [--version]\n"
     "Runs N simulated gyro RTSs at HZ each against `gyrorts serve` (started here with a private\n"
@@ -36,7 +37,7 @@ bool count(const std::string& text, std::size_t& out) {
   return ec == std::errc{} && end == text.data() + text.size();
 }
 
-constexpr std::array<cli::option, 23> known{{
+constexpr std::array<cli::option, 24> known{{
     {"--stations", "N"},
     {"--rate", "HZ"},
     {"--clients", "M"},
@@ -55,6 +56,7 @@ constexpr std::array<cli::option, 23> known{{
     {"--sim-port-base", "P"},
     {"--write-config", "FILE"},
     {"--replay-memory", "N"},
+    {"--replay-memory-seconds", "S"},
     {"--stream-queue", "N"},
     {"--threads", "T"},
     {"--json", "FILE"},
@@ -138,6 +140,9 @@ std::variant<load_options, usage_error> parse_options(const std::vector<std::str
     } else if (a == "--replay-memory") {
       ok = count(v, n) && n >= 1;
       o.replay_memory = n;
+    } else if (a == "--replay-memory-seconds") {
+      ok = count(v, n) && n >= 1 && n <= 86400;
+      o.replay_memory_seconds = n;
     } else if (a == "--stream-queue") {
       ok = count(v, n) && n >= 1;
       o.stream_queue = n;

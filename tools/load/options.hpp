@@ -17,18 +17,19 @@ struct load_options {
   double warmup_s = 10.0;
   double setup_timeout_s = 300.0;
   double latency_ms = 0.0;
-  double sample_interval_s = 10.0;          // RSS series in the report
-  std::string scene;                        // base simulator scene
-  std::string base_config;                  // base service config
-  std::string gyrorts;                      // the gyrorts executable
-  std::string pg_script;                    // scripts/pg
-  std::string work_dir;                     // config, journal, logs, PostgreSQL
-  std::optional<std::string> db;            // use this database instead of a private one
-  bool no_db = false;                       // persistence off
-  std::optional<std::string> service;       // HOST:PORT of a running service: do not start one
-  std::uint16_t sim_port_base = 0;          // fixed GeoCOM ports (with --service)
-  std::optional<std::string> write_config;  // write the service config there and exit
-  std::optional<std::size_t> replay_memory;
+  double sample_interval_s = 10.0;           // RSS series in the report
+  std::string scene;                         // base simulator scene
+  std::string base_config;                   // base service config
+  std::string gyrorts;                       // the gyrorts executable
+  std::string pg_script;                     // scripts/pg
+  std::string work_dir;                      // config, journal, logs, PostgreSQL
+  std::optional<std::string> db;             // use this database instead of a private one
+  bool no_db = false;                        // persistence off
+  std::optional<std::string> service;        // HOST:PORT of a running service: do not start one
+  std::uint16_t sim_port_base = 0;           // fixed GeoCOM ports (with --service)
+  std::optional<std::string> write_config;   // write the service config there and exit
+  std::optional<std::size_t> replay_memory;  // api.replay_memory
+  std::optional<std::size_t> replay_memory_seconds;  // api.replay_memory_seconds
   std::optional<std::size_t> stream_queue;
   int threads = 2;
   std::string json_out;

@@ -56,6 +56,7 @@ nlohmann::json service_config(const nlohmann::json& base, const config_options& 
                {{{"token", operator_token}, {"role", "operator"}, {"name", "load operator"}},
                 {{"token", viewer_token}, {"role", "viewer"}, {"name", "load viewer"}}}}};
   if (o.replay_memory) c["api"]["replay_memory"] = *o.replay_memory;
+  if (o.replay_memory_seconds) c["api"]["replay_memory_seconds"] = *o.replay_memory_seconds;
   if (o.stream_queue) c["api"]["stream_queue"] = *o.stream_queue;
   c["control_points"] = nlohmann::json::array();
   c["targets"] = nlohmann::json::array();

@@ -27,7 +27,8 @@ struct config_options {
   std::string listen;                // HOST:PORT
   std::filesystem::path journal_dir;
   std::optional<std::size_t> replay_memory;  // api.replay_memory; unset: the service default
-  std::optional<std::size_t> stream_queue;   // api.stream_queue; unset: the service default
+  std::optional<std::size_t> replay_memory_seconds;  // api.replay_memory_seconds; likewise
+  std::optional<std::size_t> stream_queue;           // api.stream_queue; unset: the service default
 };
 
 // N stations from the demo config (`base`: config/demo-face.json): each its own control point
