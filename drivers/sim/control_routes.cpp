@@ -1,4 +1,5 @@
-// control_routes.cpp: GET /truth, /status, /scene; POST /station/advance, /fault/*, /params.
+// control_routes.cpp: GET /truth, /status, /scene; POST /station/advance, /fault/*, /params. An
+// advance or a fault names its station ("station") unless the scene has only one.
 #include "drivers/sim/control_routes.hpp"
 
 #include "drivers/sim/scene_error.hpp"
@@ -39,6 +40,28 @@ nlohmann::json parse_body(std::string_view body) {
   return doc;
 }
 
+std::string station_list(const simulator& sim) {
+  std::string out;
+  for (std::size_t i = 0; i < sim.station_count(); ++i) {
+    out += (i ? ", " : "") + sim.station_id(i);
+  }
+  return out;
+}
+
+// The station a request names (`station`), or the scene's only one. A scene of several stations
+// needs the name: a fault or an advance of the wrong instrument would go unnoticed.
+std::size_t station_of(const simulator& sim, const field_reader& r) {
+  if (r.has("station")) {
+    const std::string id = r.required_string("station");
+    if (const auto i = sim.find_station(id)) return *i;
+    throw scene_error(r.key_of("station"),
+                      "no station \"" + id + "\" in the scene (" + station_list(sim) + ")");
+  }
+  if (sim.station_count() == 1) return 0;
+  throw scene_error(r.key_of("station"), "the scene has " + std::to_string(sim.station_count()) +
+                                             " stations (" + station_list(sim) + "): name one");
+}
+
 control_answer get_truth(simulator& sim, std::string_view query) {
   sim_time t = sim.now();
   utc_time utc = sim.clock().to_utc(t);
@@ -48,46 +71,71 @@ control_answer get_truth(simulator& sim, std::string_view query) {
     utc = *parsed;
     t = sim.clock().from_utc(utc);
   }
-  return json_answer(200, sim.engine().truth().to_json(t, utc));
+  return json_answer(200, sim.truth().to_json(t, utc));
 }
 
-control_answer get_status(simulator& sim) {
-  const sim_time now = sim.now();
-  auto status = sim.engine().status(now);
-  status["t"] = format_iso8601(sim.clock().to_utc(now));
-  status["boot"] = format_iso8601(sim.clock().boot_utc());
-  status["client_connected"] = sim.connected();
-  status["connections"] = sim.connections();
-  status["requests"] = sim.requests();
-  status["truth_log_lines"] = sim.log().lines();
-  const auto& f = sim.faults();
+// One station's instrument and link.
+nlohmann::json station_status(simulator& sim, std::size_t station, sim_time now) {
+  auto status = sim.engine(station).status(now);
+  status["client_connected"] = sim.connected(station);
+  status["connections"] = sim.connections(station);
+  status["requests"] = sim.requests(station);
+  const auto& f = sim.faults(station);
   status["stalled"] = f.stall_until > now;
   status["garbage_queued"] = f.garbage.size();
+  return status;
+}
+
+// The first station's fields at the top (as for a scene of one), and every station in `stations`.
+control_answer get_status(simulator& sim) {
+  const sim_time now = sim.now();
+  auto status = station_status(sim, 0, now);
+  status["t"] = format_iso8601(sim.clock().to_utc(now));
+  status["boot"] = format_iso8601(sim.clock().boot_utc());
+  status["truth_log_lines"] = sim.log().lines();
+  status["stations"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < sim.station_count(); ++i) {
+    auto entry = station_status(sim, i, now);
+    entry["id"] = sim.station_id(i);
+    entry["serial"] = sim.engine(i).current_scene().identity.serial;
+    status["stations"].push_back(std::move(entry));
+  }
   return json_answer(200, status);
 }
 
 control_answer post_advance(simulator& sim, const nlohmann::json& body) {
   const field_reader r(body, "");
+  const std::size_t station = station_of(sim, r);
   std::optional<double> distance;
   if (r.has("distance_m")) distance = r.required_number("distance_m", 0.0, 100.0);
   r.finish();
   const sim_time now = sim.now();
-  sim.engine().advance(now, distance);
-  const auto truth = sim.engine().truth().to_json(now, sim.clock().to_utc(now));
-  return json_answer(200, {{"t", truth["t"]}, {"station", truth["station"]}});
+  sim.engine(station).advance(now, distance);
+  return json_answer(200, {{"t", format_iso8601(sim.clock().to_utc(now))},
+                           {"station", sim.truth().station_json(station, now)}});
+}
+
+control_answer post_drop(simulator& sim, const nlohmann::json& body) {
+  const field_reader r(body, "");
+  const std::size_t station = station_of(sim, r);
+  r.finish();
+  return json_answer(200, {{"dropped", sim.drop_client(station)}});
 }
 
 control_answer post_stall(simulator& sim, const nlohmann::json& body) {
   const field_reader r(body, "");
+  const std::size_t station = station_of(sim, r);
   const double seconds = r.required_number("seconds", 0.0, 3600.0);
   r.finish();
   const sim_time until = sim.now() + from_seconds(seconds);
-  sim.faults().stall_until = std::max(sim.faults().stall_until, until);
+  auto& faults = sim.faults(station);
+  faults.stall_until = std::max(faults.stall_until, until);
   return json_answer(200, {{"until", format_iso8601(sim.clock().to_utc(until))}});
 }
 
 control_answer post_garbage(simulator& sim, const nlohmann::json& body) {
   const field_reader r(body, "");
+  const std::size_t station = station_of(sim, r);
   const auto mode = r.string("mode", "line");
   r.finish();
   garbage_mode m;
@@ -100,17 +148,19 @@ control_answer post_garbage(simulator& sim, const nlohmann::json& body) {
   } else {
     return error_answer(400, "/mode", "mode must be \"line\", \"noise\" or \"overlong\"");
   }
-  sim.faults().garbage.push_back(m);
-  return json_answer(200, {{"queued", sim.faults().garbage.size()}});
+  sim.faults(station).garbage.push_back(m);
+  return json_answer(200, {{"queued", sim.faults(station).garbage.size()}});
 }
 
 control_answer post_reboot(simulator& sim, const nlohmann::json& body) {
   const field_reader r(body, "");
+  const std::size_t station = station_of(sim, r);
   const double busy = r.number("busy_s", 10.0, 0.0, 86400.0);
   r.finish();
   const sim_time now = sim.now();
-  sim.engine().reboot(now, busy);
-  const sim_time until = now + from_seconds(busy / sim.engine().current_scene().time_scale);
+  auto& engine = sim.engine(station);
+  engine.reboot(now, busy);
+  const sim_time until = now + from_seconds(busy / engine.current_scene().time_scale);
   return json_answer(200, {{"busy_until", format_iso8601(sim.clock().to_utc(until))}});
 }
 
@@ -125,7 +175,7 @@ control_answer post_params(simulator& sim, const nlohmann::json& body) {
   auto document = sim.document();
   document.merge_patch(body);
   const scene updated = parse_scene(document);  // throws scene_error naming the key
-  sim.engine().apply_params(sim.now(), updated);
+  sim.apply_params(updated);
   sim.set_document(std::move(document));
   return json_answer(200, {{"applied", applied}});
 }
@@ -174,10 +224,7 @@ control_answer route_control(simulator& sim, std::string_view method, std::strin
       if (!post) return error_answer(405, "", "use POST");
       const auto json = parse_body(body);
       if (path == "/station/advance") return post_advance(sim, json);
-      if (path == "/fault/drop") {
-        field_reader(json, "").finish();
-        return json_answer(200, {{"dropped", sim.drop_client()}});
-      }
+      if (path == "/fault/drop") return post_drop(sim, json);
       if (path == "/fault/stall") return post_stall(sim, json);
       if (path == "/fault/garbage") return post_garbage(sim, json);
       if (path == "/fault/reboot") return post_reboot(sim, json);

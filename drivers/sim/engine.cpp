@@ -35,7 +35,11 @@ void apply_precision(geocom::reply& r, std::int64_t digits) {
 }  // namespace
 
 instrument_engine::instrument_engine(const scene& s, std::uint64_t seed)
-    : scene_(s), truth_(scene_), geodesy_(scene_.site), random_(seed) {
+    : instrument_engine(s, seed, std::make_shared<truth_model>(s), 0) {}
+
+instrument_engine::instrument_engine(const scene& s, std::uint64_t seed,
+                                     std::shared_ptr<truth_model> truth, std::size_t station)
+    : scene_(s), truth_(std::move(truth)), station_(station), geodesy_(scene_.site), random_(seed) {
   tilt_x_ = scene_.station.tilt_x;
   tilt_y_ = scene_.station.tilt_y;
   index_orientation_ = scene_.station.orientation;
@@ -158,11 +162,11 @@ void instrument_engine::advance_to(sim_time now) {
 void instrument_engine::advance(sim_time now, std::optional<double> distance) {
   advance_to(now);
   lose_lock(now);
-  const auto& a = truth_.advance_params_now();
+  const auto& a = truth_->advance_params_now(station_);
   const double rotation = random_.normal(a.rotation_sigma);
   const double tx = random_.normal(a.tilt_sigma);
   const double ty = random_.normal(a.tilt_sigma);
-  truth_.advance(now, distance.value_or(a.distance), a.height_change, rotation);
+  truth_->advance(station_, now, distance.value_or(a.distance), a.height_change, rotation);
   index_orientation_ = geo::normalize_2pi(index_orientation_ + rotation);
   tilt_x_ = tx;
   tilt_y_ = ty;
@@ -186,7 +190,7 @@ void instrument_engine::reset_settings(sim_time now) {
   gyro_ = gyro_run{};
   if (levelling_.state == op_state::running) levelling_.state = op_state::failed;
   levelling_.state = op_state::idle;
-  truth_.set_orientation(now, index_orientation_);
+  truth_->set_orientation(station_, now, index_orientation_);
 }
 
 void instrument_engine::apply_params(sim_time now, const scene& updated) {
@@ -199,7 +203,7 @@ void instrument_engine::apply_params(sim_time now, const scene& updated) {
   scene_.atr = updated.atr;
   scene_.power_search = updated.power_search;
   scene_.occlusions = updated.occlusions;
-  truth_.set_occlusions(updated.occlusions);
+  truth_->set_occlusions(updated.occlusions);
 }
 
 nlohmann::json instrument_engine::status(sim_time now) {
@@ -214,7 +218,7 @@ nlohmann::json instrument_engine::status(sim_time now) {
       {"levelling", lev[static_cast<std::size_t>(levelling_.state)]},
       {"north_seek", states[static_cast<std::size_t>(gyro_.state)]},
       {"lock", locks[static_cast<std::size_t>(lock_status(now))]},
-      {"locked_prism", lock_.locked ? nlohmann::json(truth_.prisms()[lock_.prism].params.id)
+      {"locked_prism", lock_.locked ? nlohmann::json(truth_->prisms()[lock_.prism].params.id)
                                     : nlohmann::json(nullptr)},
       {"pointing", {{"hz", pointing_.hz}, {"v", pointing_.v}}},
       {"incline", {{"cross", inc.cross}, {"length", inc.length}}},

@@ -14,6 +14,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,7 +53,12 @@ struct engine_output {
 
 class instrument_engine {
  public:
+  // An instrument alone in its truth: the first station of `s`.
   instrument_engine(const scene& s, std::uint64_t seed);
+  // Station `station` of a truth shared with other instruments; `s` is the scene as that station
+  // sees it (station_view).
+  instrument_engine(const scene& s, std::uint64_t seed, std::shared_ptr<truth_model> truth,
+                    std::size_t station);
 
   engine_output handle(const geocom::request& request, sim_time now);
   // The reply to a line that did not decode (3080).
@@ -65,7 +71,11 @@ class instrument_engine {
   void apply_params(sim_time now, const scene& updated);
 
   const scene& current_scene() const { return scene_; }
-  const truth_model& truth() const { return truth_; }
+  const truth_model& truth() const { return *truth_; }
+  // Which station of the truth this instrument stands on, and that station at t.
+  std::size_t station_index() const { return station_; }
+  const std::string& station_id() const { return scene_.station.id; }
+  const station_epoch& station_truth(sim_time t) const { return truth_->station_at(station_, t); }
   const site_geodesy& geodesy() const { return geodesy_; }
   std::int64_t instrument_ms(sim_time t) const;
   nlohmann::json status(sim_time now);
@@ -238,7 +248,8 @@ class instrument_engine {
   void reset_settings(sim_time now);
 
   scene scene_;
-  truth_model truth_;
+  std::shared_ptr<truth_model> truth_;
+  std::size_t station_ = 0;
   site_geodesy geodesy_;
   rng random_;
   settings settings_;

@@ -25,18 +25,18 @@ double separation(double hz1, double v1, double hz2, double v2) {
 }  // namespace
 
 instrument_engine::direction instrument_engine::direction_to(std::size_t prism, sim_time t) const {
-  const auto& station = truth_.station_at(t);
+  const auto& station = station_truth(t);
   const auto params = geodesy_.reduction_at(station.position);
   const auto s = sight_between(station.position, station.orientation,
-                               scene_.station.instrument_height, truth_.mark_at(prism, t),
-                               truth_.prisms()[prism].params.reflector_height, params);
+                               scene_.station.instrument_height, truth_->mark_at(prism, t),
+                               truth_->prisms()[prism].params.reflector_height, params);
   return {s.hz, s.v, s.slope};
 }
 
 bool instrument_engine::visible(std::size_t prism, sim_time t) const {
   const auto d = direction_to(prism, t);
   if (d.slope > scene_.rts.max_range) return false;
-  return !truth_.occluded(truth_.station_at(t).position, truth_.prism_at(prism, t), t);
+  return !truth_->occluded(station_truth(t).position, truth_->prism_at(prism, t), t);
 }
 
 bool instrument_engine::in_window(const direction& d, const pointing& centre, double hz_half,
@@ -50,7 +50,7 @@ bool instrument_engine::in_window(const direction& d, const pointing& centre, do
 std::vector<std::size_t> instrument_engine::all_in_window(sim_time t, const pointing& centre,
                                                           double hz_half, double v_half) const {
   std::vector<std::pair<double, std::size_t>> found;
-  for (std::size_t i = 0; i < truth_.prisms().size(); ++i) {
+  for (std::size_t i = 0; i < truth_->prisms().size(); ++i) {
     const auto d = direction_to(i, t);
     if (!in_window(d, centre, hz_half, v_half) || !visible(i, t)) continue;
     double hz = d.hz, v = d.v;
@@ -292,7 +292,7 @@ engine_output instrument_engine::on_ps_set_range(const geocom::request& r, sim_t
 int instrument_engine::power_search(sim_time now, const sweep& s, sim_time& send_at) {
   lose_lock(now);
   std::vector<std::pair<double, std::size_t>> order;
-  for (std::size_t i = 0; i < truth_.prisms().size(); ++i) {
+  for (std::size_t i = 0; i < truth_->prisms().size(); ++i) {
     const auto d = direction_to(i, now);
     double hz = d.hz, v = d.v;
     if (face_two()) to_face_two(hz, v);

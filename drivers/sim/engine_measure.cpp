@@ -67,7 +67,7 @@ instrument_engine::stored_distance instrument_engine::measure_distance(sim_time 
   const auto& rts = scene_.rts;
   const double sigma = rts.distance_sigma_a + rts.distance_sigma_ppm * 1e-6 * d.slope;
   const double constant_error =
-      settings_.prism_corr - truth_.prisms()[*prism].params.prism_constant;
+      settings_.prism_corr - truth_->prisms()[*prism].params.prism_constant;
   out.slope = quantize(d.slope + random_.normal(sigma) + constant_error, rts.distance_resolution);
   out.prism = prism;
   return out;
@@ -272,8 +272,8 @@ engine_output instrument_engine::on_set_orientation(const geocom::request& r, si
   const auto hz0 = args(r).real(0);
   if (!hz0) return reply_rc(rc_ivparam, now);
   if (motors_busy(now)) return reply_rc(rc_tmc_busy, now);
-  const double omega = truth_.station_at(now).orientation;
-  truth_.set_orientation(now, omega + pointing_.hz - *hz0);
+  const double omega = station_truth(now).orientation;
+  truth_->set_orientation(station_, now, omega + pointing_.hz - *hz0);
   pointing_.hz = geo::normalize_2pi(*hz0);
   return reply_rc(rc_ok, now);
 }

@@ -15,7 +15,7 @@ engine_output instrument_engine::on_start_north_seek(const geocom::request&, sim
   if (motors_busy(now)) return reply_rc(rc_mot_busy, now);
   if (!compensated()) return reply_rc(rc_instrument_tilt, now);
   lose_lock(now);
-  const auto& station = truth_.station_at(now);
+  const auto& station = station_truth(now);
   const double gamma = geodesy_.factors_at(station.position).convergence;
   const double omega = station.orientation;
   const double delta = scene_.gyro.true_constant;

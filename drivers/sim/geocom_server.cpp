@@ -14,9 +14,10 @@ namespace gyrorts::sim {
 namespace asio = boost::asio;
 using asio::ip::tcp;
 
-geocom_server::geocom_server(asio::io_context& io, const tcp::endpoint& at, simulator& sim)
-    : io_(io), port_(io, at, "GeoCOM"), sim_(sim) {
-  sim_.set_dropper([this] { return drop(); });
+geocom_server::geocom_server(asio::io_context& io, const tcp::endpoint& at, simulator& sim,
+                             std::size_t station)
+    : io_(io), port_(io, at, "GeoCOM"), sim_(sim), station_(station) {
+  sim_.set_dropper(station_, [this] { return drop(); });
 }
 
 std::uint16_t geocom_server::port() const {
@@ -26,24 +27,24 @@ std::uint16_t geocom_server::port() const {
 void geocom_server::start() {
   port_.start([this](one_client_port::socket_ptr socket,
                      std::uint64_t generation) { return session(std::move(socket), generation); },
-              [this] { sim_.set_connected(true); });
+              [this] { sim_.set_connected(station_, true); });
 }
 
 void geocom_server::stop() {
   port_.stop();
-  sim_.set_connected(false);
+  sim_.set_connected(station_, false);
 }
 
 bool geocom_server::drop() {
   if (!port_.drop()) return false;
-  sim_.set_connected(false);
+  sim_.set_connected(station_, false);
   return true;
 }
 
 asio::awaitable<void> geocom_server::wait_until(sim_time at) {
   asio::steady_timer timer(io_);
   for (;;) {
-    const sim_time target = std::max(at, sim_.faults().stall_until);
+    const sim_time target = std::max(at, sim_.faults(station_).stall_until);
     const sim_time now = sim_.now();
     if (now >= target) co_return;
     timer.expires_after(target - now);
@@ -66,7 +67,7 @@ asio::awaitable<void> geocom_server::session(one_client_port::socket_ptr socket,
     if (ec || !alive()) break;
     framer.feed(std::string_view(buffer.data(), n));
     while (auto line = framer.next()) {
-      const outgoing reply = sim_.on_line(*line);
+      const outgoing reply = sim_.on_line(station_, *line);
       co_await wait_until(reply.send_at);
       if (!alive()) co_return;
       if (reply.bytes.empty()) continue;
@@ -76,7 +77,7 @@ asio::awaitable<void> geocom_server::session(one_client_port::socket_ptr socket,
     }
     if (ec) break;
   }
-  if (port_.release(socket, generation)) sim_.set_connected(false);
+  if (port_.release(socket, generation)) sim_.set_connected(station_, false);
 }
 
 }  // namespace gyrorts::sim

@@ -9,6 +9,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 
@@ -16,9 +17,10 @@ namespace gyrorts::sim {
 
 class geocom_server {
  public:
-  // Binds at once (throws boost::system::system_error when it cannot).
+  // The GeoCOM port of station `station` of `sim`. Binds at once (throws
+  // boost::system::system_error when it cannot).
   geocom_server(boost::asio::io_context& io, const boost::asio::ip::tcp::endpoint& at,
-                simulator& sim);
+                simulator& sim, std::size_t station = 0);
 
   std::uint16_t port() const;
   void start();
@@ -34,6 +36,7 @@ class geocom_server {
   boost::asio::io_context& io_;
   one_client_port port_;
   simulator& sim_;
+  std::size_t station_;
 };
 
 }  // namespace gyrorts::sim

@@ -1,6 +1,6 @@
-// main.cpp: gyrorts-sim: load the scene, bind the GeoCOM and control ports, print them, run until
-// SIGINT/SIGTERM (exit 0). Exit 2 for bad usage or an invalid scene, 1 when a port cannot be bound.
-// With --replay, the replay of a trace instead (replay_run.hpp).
+// main.cpp: gyrorts-sim: load the scene, bind a GeoCOM port per station and the control port, print
+// them, run until SIGINT/SIGTERM (exit 0). Exit 2 for bad usage or an invalid scene, 1 when a port
+// cannot be bound. With --replay, the replay of a trace instead (replay_run.hpp).
 #include "drivers/cli/options.hpp"
 #include "drivers/cli/version.hpp"
 #include "drivers/sim/cli.hpp"
@@ -22,6 +22,7 @@
 #include <iostream>
 #include <memory>
 #include <variant>
+#include <vector>
 
 namespace asio = boost::asio;
 using asio::ip::tcp;
@@ -57,12 +58,22 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  std::vector<std::string> station_ids;
+  for (std::size_t i = 0; i < sim->station_count(); ++i) station_ids.push_back(sim->station_id(i));
+  const auto listens = station_listens(options.listens, station_ids);
+  if (const auto* error = std::get_if<cli_error>(&listens))
+    return gyrorts::cli::report_usage_error(std::cerr, "gyrorts-sim", error->message,
+                                            gyrorts::cli::first_line(usage_text));
+
   asio::io_context io;
-  std::unique_ptr<geocom_server> geocom;
+  std::vector<std::unique_ptr<geocom_server>> geocom;
   std::unique_ptr<control_server> control;
   try {
-    geocom = std::make_unique<geocom_server>(
-        io, tcp::endpoint(asio::ip::make_address(options.listen.host), options.listen.port), *sim);
+    const auto& at = std::get<std::vector<host_port>>(listens);
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      geocom.push_back(std::make_unique<geocom_server>(
+          io, tcp::endpoint(asio::ip::make_address(at[i].host), at[i].port), *sim, i));
+    }
     if (options.control) {
       control = std::make_unique<control_server>(
           io, tcp::endpoint(asio::ip::make_address(options.control->host), options.control->port),
@@ -75,16 +86,21 @@ int main(int argc, char** argv) {
 
   asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code&, int) {
-    geocom->stop();
+    for (auto& g : geocom) g->stop();
     if (control) control->stop();
     io.stop();
   });
 
-  geocom->start();
+  for (auto& g : geocom) g->start();
   if (control) control->start();
-  nlohmann::ordered_json ports = {{"geocom_port", geocom->port()}};
+  // geocom_port: the first station's (what a one-station client reads); geocom_ports: every one.
+  nlohmann::ordered_json ports = {{"geocom_port", geocom.front()->port()}};
   ports["control_port"] =
       control ? nlohmann::ordered_json(control->port()) : nlohmann::ordered_json(nullptr);
+  ports["geocom_ports"] = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < geocom.size(); ++i) {
+    ports["geocom_ports"][station_ids[i]] = geocom[i]->port();
+  }
   std::cout << ports.dump() << std::endl;
 
   io.run();

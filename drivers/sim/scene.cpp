@@ -7,8 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -52,14 +54,19 @@ station_params read_station(const field_reader& r) {
   return s;
 }
 
-instrument_identity read_identity(const field_reader& r) {
-  instrument_identity i;
+// The instrument block. Without `base` every field has the documented default; with one (a station
+// of several inherits the scene's block) every field falls back to base's, the accuracy class and
+// options to the profile's when the block changes the profile.
+instrument_identity read_identity(const field_reader& r,
+                                  const std::optional<instrument_identity>& base = std::nullopt) {
+  instrument_identity i = base.value_or(instrument_identity{});
   const std::string profile = r.string("profile", to_string(i.profile));
   if (const auto p = profile_from_name(profile)) {
     i.profile = *p;
   } else {
     throw scene_error(r.key_of("profile"), "must be \"gyro-rts\", \"ts\" or \"tps1200\"");
   }
+  const bool inherit_class = base && base->profile == i.profile;
   i.name = r.string("name", i.name);
   i.serial = r.integer("serial", i.serial, 0, 2147483647);
   i.release = r.integer("release", i.release, 0, 65535);
@@ -68,13 +75,74 @@ instrument_identity read_identity(const field_reader& r) {
   i.firmware_release = r.integer("firmware_release", i.firmware_release, 0, 65535);
   i.firmware_version = r.integer("firmware_version", i.firmware_version, 0, 65535);
   i.firmware_subversion = r.integer("firmware_subversion", i.firmware_subversion, 0, 65535);
-  i.device_class = r.integer("device_class", profile_device_class(i.profile), 0, 65535);
-  i.device_options = r.integer("device_options", profile_device_options(i.profile), 0, 0xFFFFF);
+  i.device_class =
+      r.integer("device_class",
+                inherit_class ? base->device_class : profile_device_class(i.profile), 0, 65535);
+  i.device_options = r.integer(
+      "device_options", inherit_class ? base->device_options : profile_device_options(i.profile), 0,
+      0xFFFFF);
   i.lock = r.boolean("lock", i.lock);
   i.internal_temperature = r.number("internal_temperature_c", i.internal_temperature, -50, 100);
   i.battery_percent = r.integer("battery_percent", i.battery_percent, 0, 100);
   r.finish();
   return i;
+}
+
+std::string list_of(const std::vector<std::string>& ids) {
+  std::string out;
+  for (const auto& id : ids) out += (out.empty() ? "" : ", ") + id;
+  return out;
+}
+
+// `stations`: each entry the keys of `station` plus `instrument`, a partial block over the scene's
+// (the serial defaults to the scene's plus the entry's index, so that no two are alike).
+std::vector<scene_station> read_stations(const field_reader& r, const instrument_identity& base) {
+  const auto& list = r.array("stations");
+  if (list.empty()) throw scene_error(r.key_of("stations"), "needs at least one station");
+  std::vector<scene_station> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = r.key_of("stations") + "/" + std::to_string(i);
+    const field_reader entry(list[i], key);
+    const auto block = entry.object("instrument");
+    instrument_identity derived = base;
+    derived.serial = base.serial + static_cast<std::int64_t>(i);
+    if (derived.serial > 2147483647 && !block.has("serial")) {
+      throw scene_error(key + "/instrument/serial",
+                        "the scene's serial plus " + std::to_string(i) +
+                            " is out of range: give this station its own");
+    }
+    scene_station st;
+    st.identity = read_identity(block, derived);
+    st.station = read_station(entry);
+    for (std::size_t j = 0; j < out.size(); ++j) {
+      if (out[j].station.id == st.station.id) {
+        throw scene_error(key + "/id", "duplicate id \"" + st.station.id + "\" (stations/" +
+                                           std::to_string(j) + " has it)");
+      }
+      if (out[j].identity.serial == st.identity.serial) {
+        throw scene_error(key + "/instrument/serial",
+                          "serial " + std::to_string(st.identity.serial) + " is stations/" +
+                              std::to_string(j) + "'s too: each instrument needs its own");
+      }
+    }
+    out.push_back(std::move(st));
+  }
+  return out;
+}
+
+// `advances_with`: a station of the scene, and only for what moves with the face.
+std::string read_advances_with(const field_reader& r, bool moves_with_face,
+                               const std::vector<std::string>& stations) {
+  if (!r.has("advances_with")) return {};
+  const std::string id = r.required_string("advances_with");
+  if (!moves_with_face) {
+    throw scene_error(r.key_of("advances_with"), "needs \"moves_with_face\": true");
+  }
+  if (std::find(stations.begin(), stations.end(), id) == stations.end()) {
+    throw scene_error(r.key_of("advances_with"),
+                      "no station \"" + id + "\" in the scene (" + list_of(stations) + ")");
+  }
+  return id;
 }
 
 gyro_params read_gyro(const field_reader& r) {
@@ -157,12 +225,14 @@ path_params read_path(const field_reader& r) {
   return p;
 }
 
-point_params read_point_entry(const field_reader& r, bool allow_path) {
+point_params read_point_entry(const field_reader& r, bool allow_path,
+                              const std::vector<std::string>& stations) {
   point_params p;
   p.id = r.required_string("id");
   p.prism_constant = r.number("prism_constant", 0.0, -1.0, 1.0);
   p.reflector_height = r.number("reflector_height", 0.0, -100.0, 100.0);
   p.moves_with_face = r.boolean("moves_with_face", false);
+  p.advances_with = read_advances_with(r, p.moves_with_face, stations);
   if (allow_path && r.has("path")) {
     if (r.has("northing") || r.has("easting") || r.has("height")) {
       throw scene_error(r.key_of("path"), "give either a path or northing/easting/height");
@@ -176,12 +246,13 @@ point_params read_point_entry(const field_reader& r, bool allow_path) {
 }
 
 std::vector<point_params> read_points(const field_reader& r, std::string_view name, bool allow_path,
-                                      std::set<std::string>& ids) {
+                                      std::set<std::string>& ids,
+                                      const std::vector<std::string>& stations) {
   std::vector<point_params> out;
   const auto& list = r.array(name);
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string key = r.key_of(name) + "/" + std::to_string(i);
-    out.push_back(read_point_entry(field_reader(list[i], key), allow_path));
+    out.push_back(read_point_entry(field_reader(list[i], key), allow_path, stations));
     if (!ids.insert(out.back().id).second) {
       throw scene_error(key + "/id", "duplicate id \"" + out.back().id + "\"");
     }
@@ -190,7 +261,8 @@ std::vector<point_params> read_points(const field_reader& r, std::string_view na
   return out;
 }
 
-std::vector<occlusion_params> read_occlusions(const field_reader& r) {
+std::vector<occlusion_params> read_occlusions(const field_reader& r,
+                                              const std::vector<std::string>& stations) {
   std::vector<occlusion_params> out;
   const auto& list = r.array("occlusions");
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -201,6 +273,7 @@ std::vector<occlusion_params> read_occlusions(const field_reader& r) {
     z.easting = o.required_number("easting", -big, big);
     z.radius = o.required_number("radius_m", 0.0, 1000.0);
     z.moves_with_face = o.boolean("moves_with_face", false);
+    z.advances_with = read_advances_with(o, z.moves_with_face, stations);
     o.finish();
     out.push_back(std::move(z));
   }
@@ -217,19 +290,48 @@ scene parse_scene(const nlohmann::json& document) {
   s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, 9007199254740991LL));
   s.time_scale = r.number("time_scale", 1.0, 1e-3, 1e6);
   s.site = drivers::read_site(r.object("site"));
-  s.station = read_station(r.object("station"));
   s.identity = read_identity(r.object("instrument"));
+  if (r.has("stations")) {
+    if (r.has("station")) {
+      throw scene_error(r.key_of("stations"), "give either station or stations, not both");
+    }
+    s.stations = read_stations(r, s.identity);
+  } else {
+    s.stations.push_back({read_station(r.object("station")), s.identity});
+  }
+  s.station = s.stations.front().station;
+  s.identity = s.stations.front().identity;
+  std::vector<std::string> station_ids;
+  for (const auto& st : s.stations) station_ids.push_back(st.station.id);
   s.gyro = read_gyro(r.object("gyro"));
   s.levelling = read_levelling(r.object("levelling"));
   s.rts = read_rts(r.object("rts"));
   s.atr = read_atr(r.object("atr"));
   s.power_search = read_power_search(r.object("power_search"));
   std::set<std::string> ids;
-  s.control_points = read_points(r, "control_points", false, ids);
-  s.targets = read_points(r, "targets", true, ids);
-  s.occlusions = read_occlusions(r);
+  s.control_points = read_points(r, "control_points", false, ids, station_ids);
+  s.targets = read_points(r, "targets", true, ids, station_ids);
+  s.occlusions = read_occlusions(r, station_ids);
   r.finish();
   return s;
+}
+
+std::vector<scene_station> stations_of(const scene& s) {
+  if (!s.stations.empty()) return s.stations;
+  return {{s.station, s.identity}};
+}
+
+scene station_view(const scene& s, std::size_t index) {
+  scene view = s;
+  const auto all = stations_of(s);
+  view.station = all.at(index).station;
+  view.identity = all.at(index).identity;
+  return view;
+}
+
+std::uint64_t station_seed(std::uint64_t seed, std::size_t index) {
+  // Golden-ratio steps (as splitmix64's): index 0 keeps the scene's seed.
+  return seed + static_cast<std::uint64_t>(index) * 0x9e3779b97f4a7c15ULL;
 }
 
 nlohmann::json read_scene_json(const std::string& path) {

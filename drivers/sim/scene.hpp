@@ -1,5 +1,6 @@
-// scene.hpp: the simulator's scene: site, station, gyro, RTS, ATR, control points, targets,
-// occlusions (SI units internally; the JSON spelling and its units are in docs/simulator.md).
+// scene.hpp: the simulator's scene: site, one or several stations (each its own instrument), gyro,
+// RTS, ATR, and what they all see: control points, targets, occlusions (SI units internally; the
+// JSON spelling and its units are in docs/simulator.md).
 #pragma once
 
 #include "drivers/json/site.hpp"
@@ -114,6 +115,7 @@ struct point_params {
   double prism_constant = 0.0;    // m, the correction TMC_SetPrismCorr must be set to
   double reflector_height = 0.0;  // m, prism centre above the mark
   bool moves_with_face = false;
+  std::string advances_with;                // the station whose advances move it ("": the first)
   std::optional<geo::grid_point> position;  // fixed mark, or
   std::optional<path_params> path;          // a moving mark
 };
@@ -123,6 +125,13 @@ struct occlusion_params {
   std::string id;
   double northing = 0.0, easting = 0.0, radius = 0.0;
   bool moves_with_face = false;
+  std::string advances_with;  // the station whose advances move it ("": the first)
+};
+
+// One station of a scene with the instrument standing on it.
+struct scene_station {
+  station_params station;
+  instrument_identity identity;
 };
 
 struct scene {
@@ -130,8 +139,13 @@ struct scene {
   std::uint64_t seed = 1;
   double time_scale = 1.0;
   site_params site;
+  // The station an engine plays, and its instrument: a parsed scene's first station; a scene as one
+  // station sees it (station_view) that station.
   station_params station;
   instrument_identity identity;
+  // Every station of the scene in order (parse_scene fills it, from `stations` or from `station`);
+  // empty in a scene built in code: then `station` with `identity` is the only one.
+  std::vector<scene_station> stations;
   gyro_params gyro;
   levelling_params levelling;
   rts_params rts;
@@ -141,6 +155,14 @@ struct scene {
   std::vector<point_params> targets;
   std::vector<occlusion_params> occlusions;
 };
+
+// The scene's stations: `stations`, or `station` with `identity` when that is empty.
+std::vector<scene_station> stations_of(const scene& s);
+// The scene as station `index` of stations_of(s) sees it: `station` and `identity` are its own.
+scene station_view(const scene& s, std::size_t index);
+// The seed of station `index`'s random generator: the scene's for the first station, derived for
+// the others (so that two stations of one scene draw different noise).
+std::uint64_t station_seed(std::uint64_t seed, std::size_t index);
 
 // Validates and converts a scene document. Throws scene_error naming the key on any problem.
 scene parse_scene(const nlohmann::json& document);

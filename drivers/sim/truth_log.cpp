@@ -27,7 +27,7 @@ nlohmann::ordered_json observation_line(const instrument_engine& engine,
   const auto& truth = engine.truth();
   nlohmann::ordered_json line = {{"kind", "observation"},
                                  {"seq", seq},
-                                 {"station", engine.current_scene().station.id},
+                                 {"station", engine.station_id()},
                                  {"rpc", o.rpc},
                                  {"rc", o.rc},
                                  {"t", format_iso8601(clock.to_utc(o.angle_epoch))},
@@ -45,7 +45,7 @@ nlohmann::ordered_json observation_line(const instrument_engine& engine,
     line["true"] = nullptr;
     line["true_at_distance"] = nullptr;
   }
-  line["station_truth"] = station_json(truth.station_at(o.angle_epoch));
+  line["station_truth"] = station_json(engine.station_truth(o.angle_epoch));
   line["served"] = {{"hz", o.hz}, {"v", o.v}};
   line["served"]["slope"] = o.slope ? nlohmann::ordered_json(*o.slope) : nullptr;
   return line;
@@ -55,7 +55,7 @@ nlohmann::ordered_json north_seek_line(const instrument_engine& engine, const se
                                        const time_base& clock, std::uint64_t seq) {
   return {{"kind", "north_seek"},
           {"seq", seq},
-          {"station", engine.current_scene().station.id},
+          {"station", engine.station_id()},
           {"t", format_iso8601(clock.to_utc(n.epoch))},
           {"hz", n.hz},
           {"gyro_azimuth", n.gyro_azimuth},
@@ -63,7 +63,7 @@ nlohmann::ordered_json north_seek_line(const instrument_engine& engine, const se
           {"convergence_rad", n.convergence},
           {"true_constant_rad", n.true_constant},
           {"orientation_rad", n.orientation},
-          {"station_truth", station_json(engine.truth().station_at(n.epoch))}};
+          {"station_truth", station_json(engine.station_truth(n.epoch))}};
 }
 
 truth_log::truth_log(const std::string& path) {

@@ -1,5 +1,6 @@
 // truth_log.hpp: the truth log (--truth-log FILE): one JSON line per observation served and per
-// north seek, with the prism's true position and the epoch, flushed line by line.
+// north seek, with the prism's true position and the epoch, flushed line by line. One log for every
+// station of the scene: each line names its station and carries that station's truth.
 #pragma once
 
 #include "drivers/sim/engine.hpp"

@@ -11,6 +11,7 @@ gyrorts_add_test(sim_unit_tests LABEL unit
     engine_atr_test.cpp
     control_test.cpp
     replay_test.cpp
+    stations_test.cpp
   LIBS gyrorts_sim)
 
 # Drives the real executable (found through GYRORTS_SIM_PATH) with the project's GeoCOM client.
@@ -20,6 +21,7 @@ gyrorts_add_test(sim_integration_tests LABEL integration TIMEOUT 600
     sim_fault_test.cpp
     sim_protocol_test.cpp
     sim_settings_test.cpp
+    sim_stations_test.cpp
     sim_trace_test.cpp
   LIBS gyrorts_sim gyrorts_drivers gyrorts_test_http)
 target_compile_definitions(sim_integration_tests PRIVATE

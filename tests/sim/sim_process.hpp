@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,8 @@ namespace gyrorts::sim::test {
 class sim_process {
  public:
   // Starts GYRORTS_SIM_PATH with `args` (add --listen/--control 127.0.0.1:0 yourself) and waits
-  // for its start line {"geocom_port":N,"control_port":M}. stderr goes to `stderr_path` ("":
-  // nowhere).
+  // for its start line {"geocom_port":N,"control_port":M,"geocom_ports":{"ID":N,...}}. stderr goes
+  // to `stderr_path` ("": nowhere).
   sim_process(const std::vector<std::string>& args, const std::string& stderr_path)
       : child_({.argv = command(args),
                 .err = stderr_path.empty() ? gyrorts::test::output::discard()
@@ -37,6 +38,11 @@ class sim_process {
         if (j.contains("control_port") && j["control_port"].is_number()) {
           control_port_ = j["control_port"].get<std::uint16_t>();
         }
+        if (j.contains("geocom_ports") && j["geocom_ports"].is_object()) {
+          for (const auto& [id, port] : j["geocom_ports"].items()) {
+            geocom_ports_[id] = port.get<std::uint16_t>();
+          }
+        }
       }
     }
   }
@@ -44,6 +50,12 @@ class sim_process {
   const std::string& start_line() const { return start_line_; }
   std::uint16_t geocom_port() const { return geocom_port_; }
   std::uint16_t control_port() const { return control_port_; }
+  // Each station's GeoCOM port by its id (0 when the start line did not give it).
+  std::uint16_t geocom_port(const std::string& station) const {
+    const auto it = geocom_ports_.find(station);
+    return it == geocom_ports_.end() ? 0 : it->second;
+  }
+  const std::map<std::string, std::uint16_t>& geocom_ports() const { return geocom_ports_; }
 
   // Sends `signal` and waits for the exit (SIGKILL after 30 s); the exit code (or 128 + signal
   // when killed).
@@ -65,6 +77,7 @@ class sim_process {
   std::string start_line_;
   std::uint16_t geocom_port_ = 0;
   std::uint16_t control_port_ = 0;
+  std::map<std::string, std::uint16_t> geocom_ports_;
 };
 
 struct http_result {

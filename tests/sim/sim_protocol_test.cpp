@@ -23,8 +23,9 @@ std::vector<std::string> base_args(const std::string& scene) {
 TEST(SimProtocol, StartLineAndWireAnswers) {
   const auto dir = test::scratch_dir("protocol");
   test::sim_process sim(base_args(test::shipped_scene("demo-face.json")), dir + "/stderr.txt");
-  EXPECT_TRUE(
-      std::regex_match(sim.start_line(), std::regex(R"(\{"geocom_port":\d+,"control_port":\d+\})")))
+  EXPECT_TRUE(std::regex_match(
+      sim.start_line(),
+      std::regex(R"(\{"geocom_port":(\d+),"control_port":\d+,"geocom_ports":\{"face-1":\1\}\})")))
       << sim.start_line();
   test::raw_client a(sim.geocom_port());
   // A bare LF gets no reply: the first reply is the NullProc's.
@@ -126,8 +127,10 @@ TEST(SimProtocol, SignalsAndExitCodes) {
   {
     test::sim_process sim(
         {"--scene", test::shipped_scene("paper-2023.json"), "--listen", "127.0.0.1:0"}, "");
-    EXPECT_TRUE(std::regex_match(sim.start_line(),
-                                 std::regex(R"(\{"geocom_port":\d+,"control_port":null\})")));
+    EXPECT_TRUE(std::regex_match(
+        sim.start_line(),
+        std::regex(
+            R"(\{"geocom_port":(\d+),"control_port":null,"geocom_ports":\{"rts-1":\1\}\})")));
     EXPECT_EQ(sim.stop(SIGTERM), 0);
   }
   {

@@ -63,6 +63,23 @@ inline scene base() {
   return parse_scene(base_scene());
 }
 
+// The base scene with two stations: st-1 (the base's station) and st-2 60 m east of it (level,
+// its own orientation and advance), and a second leg, "leg-2", halfway from st-2 to T2: it hides
+// T2 from st-2 and from st-2 only (the base's "leg" hides the mover from st-1 only).
+inline nlohmann::json two_station_scene() {
+  auto doc = base_scene();
+  auto first = doc["station"];
+  doc.erase("station");
+  auto second = nlohmann::json::parse(R"({
+    "id": "st-2", "northing": 4374000.0, "easting": 482860.0, "height": -468.5,
+    "instrument_height": 0.3, "orientation_deg": 250.0,
+    "advance": {"distance_m": 0.6, "azimuth_deg": 120.0}})");
+  doc["stations"] = nlohmann::json::array({first, second});
+  doc["occlusions"].push_back(
+      {{"id", "leg-2"}, {"northing", 4374034.2864}, {"easting", 482850.60145}, {"radius_m", 0.2}});
+  return doc;
+}
+
 template <class... Ts>
 geocom::request req(std::uint32_t rpc, const Ts&... values) {
   return geocom::make_request(rpc, values...);

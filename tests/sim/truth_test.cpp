@@ -65,10 +65,13 @@ TEST(Truth, JsonHasExactlyTheIssuesKeys) {
   const auto j = truth.to_json(test::at(1.0), utc_time{} + std::chrono::seconds(1));
   std::set<std::string> top;
   for (const auto& [k, v] : j.items()) top.insert(k);
-  EXPECT_EQ(top, (std::set<std::string>{"t", "station", "control_points", "targets"}));
+  EXPECT_EQ(top, (std::set<std::string>{"t", "station", "stations", "control_points", "targets"}));
   std::set<std::string> station;
   for (const auto& [k, v] : j["station"].items()) station.insert(k);
-  EXPECT_EQ(station, (std::set<std::string>{"northing", "easting", "height", "orientation_rad"}));
+  EXPECT_EQ(station,
+            (std::set<std::string>{"id", "northing", "easting", "height", "orientation_rad"}));
+  ASSERT_EQ(j["stations"].size(), 1u);
+  EXPECT_EQ(j["stations"][0], j["station"]);
   ASSERT_EQ(j["control_points"].size(), 1u);
   ASSERT_EQ(j["targets"].size(), 3u);
   std::set<std::string> point;
