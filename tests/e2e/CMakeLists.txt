@@ -46,3 +46,5 @@ e2e_add_test(e2e_outage_tests TIMEOUT 420 SOURCES outage_test.cpp)
 # The advancing face: 20 support advances (and a restart after the tenth), minutes each.
 e2e_add_test(e2e_advance_tests TIMEOUT 600 SOURCES advance_test.cpp)
 e2e_add_test(e2e_site_tests TIMEOUT 300 SOURCES site_test.cpp)
+# The whole face: one simulator of two stations, both tracking the one shearer.
+e2e_add_test(e2e_whole_face_tests TIMEOUT 420 SOURCES whole_face_test.cpp)

@@ -63,7 +63,16 @@ inline json demo_scene(double rate_hz = 20, bool static_target = false) {
   return scene;
 }
 
-// gyrorts-sim on ephemeral loopback ports with a truth log.
+// The two-station face (config/scenes/face-300m-two-stations.json) with its instruments able to
+// measure at `rate_hz`.
+inline json face_scene(double rate_hz = 20) {
+  auto scene = read_json_file(std::filesystem::path(GYRORTS_SOURCE_DIR) /
+                              "config/scenes/face-300m-two-stations.json");
+  scene["rts"]["max_rate_hz"] = std::max(rate_hz, scene["rts"].value("max_rate_hz", 10.0));
+  return scene;
+}
+
+// gyrorts-sim on ephemeral loopback ports (one per station of the scene) with a truth log.
 class sim_process {
  public:
   sim_process(const scratch_dir& dir, const std::string& name, const json& scene)
@@ -79,6 +88,15 @@ class sim_process {
     const auto ports = json::parse(*line);
     geocom_port = ports.at("geocom_port").get<std::uint16_t>();
     control_port = ports.at("control_port").get<std::uint16_t>();
+    if (ports.contains("geocom_ports"))
+      for (const auto& [id, port] : ports["geocom_ports"].items())
+        geocom_ports[id] = port.get<std::uint16_t>();
+  }
+  // The GeoCOM port of the scene's station `station` (its id in the scene).
+  std::uint16_t port_of(const std::string& station) const {
+    const auto it = geocom_ports.find(station);
+    if (it == geocom_ports.end()) throw std::runtime_error("gyrorts-sim has no station " + station);
+    return it->second;
   }
   // POST to the control endpoint (faults, advance); the HTTP status.
   int control(const std::string& path, const json& body = json::object()) {
@@ -88,8 +106,9 @@ class sim_process {
   int stop() { return child_->stop(SIGTERM); }
 
   std::filesystem::path truth_log;
-  std::uint16_t geocom_port = 0;
+  std::uint16_t geocom_port = 0;  // the first station's
   std::uint16_t control_port = 0;
+  std::map<std::string, std::uint16_t> geocom_ports;  // by the scene's station id
 
  private:
   std::unique_ptr<child> child_;
@@ -101,14 +120,11 @@ struct station_spec {
   std::uint16_t geocom_port = 0;
 };
 
-// The service config for the demo face: `stations` (each a copy of the demo's face-1 on its own
-// simulator), one target `target_id`, tracking at `rate_hz`, listening on 127.0.0.1:0, the journal
-// in `dir`, the e2e tokens and a site id of its own. `api`, `database` and `site` are merged into
-// those sections.
-inline json demo_config(const scratch_dir& dir, const std::vector<station_spec>& stations,
-                        const std::string& target_id, double rate_hz, const json& api = {},
-                        const json& database = {}, const json& site = {}) {
-  auto doc = read_json_file(std::filesystem::path(GYRORTS_SOURCE_DIR) / "config/demo-face.json");
+// The sections every test config shares, on a shipped config `doc`: the journal in `dir`, listening
+// on 127.0.0.1:0, the e2e tokens and a site id of its own; `api`, `database` and `site` are merged
+// into those sections.
+inline void test_sections(json& doc, const scratch_dir& dir, const json& api, const json& database,
+                          const json& site) {
   doc["database"] = {{"journal_dir", (dir / "journal").string()}};
   if (database.is_object()) doc["database"].update(database);
   doc["api"]["listen"] = "127.0.0.1:0";
@@ -121,6 +137,17 @@ inline json demo_config(const scratch_dir& dir, const std::vector<station_spec>&
   // last across starts (a stored edit wins over the file).
   doc["site"]["id"] = unique_id("site");
   if (site.is_object()) doc["site"].update(site);
+}
+
+// The service config for the demo face: `stations` (each a copy of the demo's face-1 on its own
+// simulator), one target `target_id`, tracking at `rate_hz`, listening on 127.0.0.1:0, the journal
+// in `dir`, the e2e tokens and a site id of its own. `api`, `database` and `site` are merged into
+// those sections.
+inline json demo_config(const scratch_dir& dir, const std::vector<station_spec>& stations,
+                        const std::string& target_id, double rate_hz, const json& api = {},
+                        const json& database = {}, const json& site = {}) {
+  auto doc = read_json_file(std::filesystem::path(GYRORTS_SOURCE_DIR) / "config/demo-face.json");
+  test_sections(doc, dir, api, database, site);
   doc["targets"][0]["id"] = target_id;
   const auto face = doc["stations"][0];
   doc["stations"] = json::array();
@@ -128,6 +155,32 @@ inline json demo_config(const scratch_dir& dir, const std::vector<station_spec>&
     auto st = face;
     st["id"] = s.id;
     st["instrument"]["port"] = s.geocom_port;
+    st["targets"] = json::array({target_id});
+    st["rate_hz"] = rate_hz;
+    doc["stations"].push_back(st);
+  }
+  return doc;
+}
+
+// The service config of the two-station face (config/face-300m-two-stations.json): its stations
+// in order (face-1, then face-2) under the ids and ports of `stations`, each with the shipped
+// settings (approximate position, control points, free station), both tracking the one target
+// `target_id` at `rate_hz`; the other sections as test_sections makes them.
+inline json face_config(const scratch_dir& dir, const std::vector<station_spec>& stations,
+                        const std::string& target_id, double rate_hz, const json& api = {},
+                        const json& database = {}, const json& site = {}) {
+  auto doc = read_json_file(std::filesystem::path(GYRORTS_SOURCE_DIR) /
+                            "config/face-300m-two-stations.json");
+  test_sections(doc, dir, api, database, site);
+  doc["targets"][0]["id"] = target_id;
+  const auto shipped = doc["stations"];
+  if (stations.size() > shipped.size())
+    throw std::runtime_error("the face config has " + std::to_string(shipped.size()) + " stations");
+  doc["stations"] = json::array();
+  for (std::size_t k = 0; k < stations.size(); ++k) {
+    auto st = shipped[k];
+    st["id"] = stations[k].id;
+    st["instrument"]["port"] = stations[k].geocom_port;
     st["targets"] = json::array({target_id});
     st["rate_hz"] = rate_hz;
     doc["stations"].push_back(st);
@@ -306,6 +359,71 @@ class single_site {
   std::unique_ptr<ws_stream> ws;
 };
 
+// What a test of the whole face needs: one simulator of the two-station face, `gyrorts serve` with
+// both stations (ids of their own, each on its station's GeoCOM port) tracking one target, and a
+// stream of each station read from the start. `options.static_target` is not used.
+class face_site {
+ public:
+  explicit face_site(site_options o = {})
+      : options(std::move(o)),
+        scene(face_scene_of(options)),
+        scene_stations(scene_station_ids(scene)),
+        target(unique_id("tg")),
+        sim(dir, "sim", scene) {
+    std::vector<station_spec> specs;
+    for (const auto& s : scene_stations) {
+      stations.push_back(unique_id("st"));
+      specs.push_back({stations.back(), sim.port_of(s)});
+    }
+    config = face_config(dir, specs, target, options.rate_hz, options.api, options.database,
+                         options.site);
+    start();
+  }
+  ~face_site() {
+    for (auto& ws : streams)
+      if (ws) dump_states(*ws);
+    if (::testing::Test::HasFailure()) dir.keep();
+  }
+  // (Re)starts the service on the same journal and opens a new stream of each station.
+  void start(std::optional<std::string> url = std::nullopt) {
+    streams.clear();
+    serve =
+        std::make_unique<serve_process>(dir, config, options.serve_env, url.value_or(options.url));
+    for (const auto& id : stations)
+      streams.push_back(std::make_unique<ws_stream>(serve->port, stream_target(id)));
+  }
+  // The fixes station k streamed (k in the scene's order).
+  std::vector<json> fixes(std::size_t k) {
+    return fixes_of(streams.at(k)->messages(), stations[k]);
+  }
+  bool flowing(std::size_t k, std::size_t n, std::chrono::seconds timeout) {
+    return fixes_flow(*streams.at(k), stations[k], fixes(k).size(), n, timeout);
+  }
+
+  scratch_dir dir;
+  site_options options;
+  json scene;
+  std::vector<std::string> scene_stations;  // the scene's ids: "face-1", "face-2"
+  std::vector<std::string> stations;        // the service's ids, in the same order
+  std::string target;
+  sim_process sim;
+  json config;
+  std::unique_ptr<serve_process> serve;
+  std::vector<std::unique_ptr<ws_stream>> streams;
+
+ private:
+  static json face_scene_of(const site_options& o) {
+    auto s = face_scene(o.rate_hz);
+    if (o.scene.is_object()) s.update(o.scene);
+    return s;
+  }
+  static std::vector<std::string> scene_station_ids(const json& scene) {
+    std::vector<std::string> ids;
+    for (const auto& st : scene.at("stations")) ids.push_back(st.at("id").get<std::string>());
+    return ids;
+  }
+};
+
 // After a graceful stop: every seq 1..max of the station stored exactly once, at least as far as
 // the stream went, and each streamed fix stored with the epoch and position it was streamed with.
 // `contiguous` false: gaps are checked by the caller (after a SIGKILL, seqs are skipped).
@@ -336,9 +454,12 @@ inline void expect_stored_as_streamed(const std::string& url, const std::string&
 
 // The median 3D distance of the stored fixes with seq > `after` from the simulator's truth at
 // their distance epoch (joined through the served slope distance), and how many were joined.
+// `sim_station`: join only the truth log's lines of that scene station (its id in the scene), for
+// a simulator of several stations.
 inline std::pair<double, std::size_t> median_error(const std::filesystem::path& truth_log,
                                                    const std::vector<db_fix>& rows,
-                                                   std::int64_t after) {
+                                                   std::int64_t after,
+                                                   const std::string& sim_station = "") {
   std::map<long long, std::array<double, 3>> served;
   std::ifstream in(truth_log);
   std::string line;
@@ -348,6 +469,7 @@ inline std::pair<double, std::size_t> median_error(const std::filesystem::path& 
         !j["served"]["slope"].is_number() || !j.contains("true_at_distance") ||
         !j["true_at_distance"].is_object())
       continue;
+    if (!sim_station.empty() && j.value("station", "") != sim_station) continue;
     const auto& t = j["true_at_distance"];
     served[std::llround(j["served"]["slope"].get<double>() * 1e4)] = {
         t["northing"].get<double>(), t["easting"].get<double>(), t["height"].get<double>()};
