@@ -4,6 +4,7 @@
 #include "drivers/json/field_error.hpp"
 #include "drivers/json/site.hpp"
 #include "drivers/mqtt/broker_url.hpp"
+#include "service/fusion/fusion_params.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -162,7 +163,11 @@ struct api_config {
   std::chrono::milliseconds stream_idle_timeout{60000};
   std::size_t stream_send_buffer_bytes = 0;
   std::size_t stream_queue = 1024;
-  std::size_t replay_memory = 8192;
+  // The replay memory per station (docs/configuration.md): a count of fixes (0: not given) and a
+  // span of measurement epochs (0: none). Neither key given: the span alone; replay_memory alone:
+  // the count alone, as before the span; both: both apply, the tighter wins.
+  std::size_t replay_memory = 0;
+  std::chrono::seconds replay_memory_seconds{300};
   std::size_t stream_replay_limit = 100000;
   std::size_t max_track_limit = 100000;
   std::size_t max_event_limit = 10000;
@@ -182,17 +187,27 @@ struct mqtt_config {
   std::size_t outbox_size = 10000;  // messages waiting for the broker; then the oldest goes
 };
 
+// The fused tracks (docs/configuration.md, "fusion"): a target tracked by two stations or more
+// gets one track from all their fixes.
+struct fusion_config {
+  bool enabled = true;
+  fusion::fusion_params params;
+};
+
 struct service_config {
   site_config site;
   database_config database;
   api_config api;
   std::optional<mqtt_config> mqtt;
+  fusion_config fusion;
   std::vector<control_point_config> control_points;
   std::vector<target_config> targets;
   std::vector<station_config> stations;
 
   const control_point_config* find_control_point(std::string_view id) const;
   const target_config* find_target(std::string_view id) const;
+  // The targets in the `targets` lists of two stations or more (fused when fusion is enabled).
+  std::vector<std::string> shared_targets() const;
 };
 
 // Parses and validates; throws config_error naming the key on any problem.

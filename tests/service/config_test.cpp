@@ -141,6 +141,34 @@ TEST(Config, BadValuesNameTheirKey) {
   EXPECT_EQ(error_key(doc), "/stations");
 }
 
+// The replay memory: a time span by default; the older count key alone keeps its meaning; both
+// apply when both are given; a bad value names its key.
+TEST(Config, TheReplayMemoryKeys) {
+  auto doc = minimal();
+  auto c = parse_config(doc);
+  EXPECT_EQ(c.api.replay_memory, 0u);  // no count limit of its own
+  EXPECT_EQ(c.api.replay_memory_seconds, std::chrono::seconds(300));
+  doc["api"] = {{"replay_memory", 1024}};
+  c = parse_config(doc);
+  EXPECT_EQ(c.api.replay_memory, 1024u);
+  EXPECT_EQ(c.api.replay_memory_seconds, std::chrono::seconds(0));  // the count alone
+  doc["api"] = {{"replay_memory_seconds", 60}};
+  c = parse_config(doc);
+  EXPECT_EQ(c.api.replay_memory, 0u);
+  EXPECT_EQ(c.api.replay_memory_seconds, std::chrono::seconds(60));
+  doc["api"] = {{"replay_memory", 500}, {"replay_memory_seconds", 60}};
+  c = parse_config(doc);
+  EXPECT_EQ(c.api.replay_memory, 500u);
+  EXPECT_EQ(c.api.replay_memory_seconds, std::chrono::seconds(60));
+  for (const nlohmann::json& bad : {nlohmann::json(0), nlohmann::json(86401), nlohmann::json(-5),
+                                    nlohmann::json(1.5), nlohmann::json("300")}) {
+    doc["api"] = {{"replay_memory_seconds", bad}};
+    EXPECT_EQ(error_key(doc), "/api/replay_memory_seconds") << bad;
+  }
+  doc["api"] = {{"replay_memory", 0}, {"replay_memory_seconds", 60}};
+  EXPECT_EQ(error_key(doc), "/api/replay_memory");
+}
+
 // A NUL character (which PostgreSQL can store neither in text nor in jsonb) is refused in any
 // string, naming its key: a control point's id, a target's name, a station's id.
 TEST(Config, ANulCharacterInAStringIsRefusedNamingItsKey) {
@@ -153,6 +181,56 @@ TEST(Config, ANulCharacterInAStringIsRefusedNamingItsKey) {
   doc = minimal();
   doc["site"]["crs"] = std::string("EPSG:4548\0", 10);
   EXPECT_EQ(error_key(doc), "/site/crs");
+}
+
+TEST(Config, TheFusionBlockAndTheTargetsItFuses) {
+  auto doc = minimal();
+  auto c = parse_config(doc);
+  EXPECT_TRUE(c.fusion.enabled);
+  EXPECT_TRUE(c.shared_targets().empty());  // one station: nothing to fuse
+  EXPECT_DOUBLE_EQ(c.fusion.params.reorder_window, 0.3);
+  EXPECT_EQ(c.fusion.params.consistency.alert_after, 6u);
+  auto second = doc["stations"][0];
+  second["id"] = "face-2";
+  doc["stations"].push_back(second);
+  doc["fusion"] = {{"reorder_window_s", 0.5},
+                   {"station_timeout_s", 3.0},
+                   {"max_gap_s", 20.0},
+                   {"process_noise", 0.2},
+                   {"consistency",
+                    {{"pair_window_s", 0.05},
+                     {"chi_square", 11.34},
+                     {"window", 20},
+                     {"alert_after", 10},
+                     {"clear_below", 3}}}};
+  c = parse_config(doc);
+  EXPECT_EQ(c.shared_targets(), std::vector<std::string>{"shearer-1"});
+  EXPECT_DOUBLE_EQ(c.fusion.params.reorder_window, 0.5);
+  EXPECT_DOUBLE_EQ(c.fusion.params.station_timeout, 3.0);
+  EXPECT_DOUBLE_EQ(c.fusion.params.max_gap, 20.0);
+  EXPECT_DOUBLE_EQ(c.fusion.params.process_noise, 0.2);
+  EXPECT_DOUBLE_EQ(c.fusion.params.consistency.pair_window, 0.05);
+  EXPECT_DOUBLE_EQ(c.fusion.params.consistency.threshold, 11.34);
+  EXPECT_EQ(c.fusion.params.consistency.window, 20u);
+  EXPECT_EQ(c.fusion.params.consistency.alert_after, 10u);
+  EXPECT_EQ(c.fusion.params.consistency.clear_below, 3u);
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, nlohmann::json>>{
+           {"/fusion/reorder_window_s", -1.0},
+           {"/fusion/station_timeout_s", 0.0},
+           {"/fusion/enabled", "yes"},
+           {"/fusion/bogus", 1},
+           {"/fusion/consistency/alert_after", 30},  // more than the window
+           {"/fusion/consistency/clear_below", 11},  // more than alert_after
+       }) {
+    auto d = doc;
+    const auto last = key.rfind('/');
+    const std::string name = key.substr(last + 1);
+    if (key.starts_with("/fusion/consistency/"))
+      d["fusion"]["consistency"][name] = bad;
+    else
+      d["fusion"][name] = bad;
+    EXPECT_EQ(error_key(d), key) << key;
+  }
 }
 
 TEST(Config, ShippedConfigsLoad) {
