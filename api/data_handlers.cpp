@@ -54,6 +54,19 @@ service::result<time_range> range_of(const query_params& query) {
   return time_range{*from, *to};
 }
 
+// The from, to and limit of a track query (default limit 1000, at most max_track_limit).
+service::result<void> read_bounds(const request_context& ctx, track_query& q) {
+  const auto range = range_of(ctx.target.query);
+  if (!range) return range.error();
+  q.from = range->first;
+  q.to = range->second;
+  const auto limit =
+      ctx.target.query.get_int("limit", 1, static_cast<std::int64_t>(ctx.config.max_track_limit));
+  if (!limit) return limit.error();
+  q.limit = static_cast<std::size_t>(limit->value_or(1000));
+  return {};
+}
+
 // A fix's JSON form without its "type" (GeoJSON's own member of that name is the feature's).
 nlohmann::json feature_properties(const service::fix& f) {
   nlohmann::json properties = service::fix_to_json(f);
@@ -170,14 +183,7 @@ reply tracks(request_context& ctx) {
   if (!target) co_return target.error();
   q.target = std::move(*target);
   if (const auto s = query.get("station"); s && !s->empty()) q.station = std::string(*s);
-  const auto range = range_of(query);
-  if (!range) co_return range.error();
-  q.from = range->first;
-  q.to = range->second;
-  const auto limit =
-      query.get_int("limit", 1, static_cast<std::int64_t>(ctx.config.max_track_limit));
-  if (!limit) co_return limit.error();
-  q.limit = static_cast<std::size_t>(limit->value_or(1000));
+  if (auto bounds = read_bounds(ctx, q); !bounds) co_return bounds.error();
   const std::string_view format = query.get("format").value_or("json");
   if (format != "json" && format != "geojson" && format != "geojson-grid") {
     co_return failure{errc::malformed, "query parameter 'format' is '" + std::string(format) +
@@ -197,17 +203,9 @@ reply tracks(request_context& ctx) {
 }
 
 reply target_track(request_context& ctx) {
-  const auto& query = ctx.target.query;
   track_query q;
   q.target = ctx.params.at(0);
-  const auto range = range_of(query);
-  if (!range) co_return range.error();
-  q.from = range->first;
-  q.to = range->second;
-  const auto limit =
-      query.get_int("limit", 1, static_cast<std::int64_t>(ctx.config.max_track_limit));
-  if (!limit) co_return limit.error();
-  q.limit = static_cast<std::size_t>(limit->value_or(1000));
+  if (auto bounds = read_bounds(ctx, q); !bounds) co_return bounds.error();
   auto fixes = co_await ctx.service.target_track(q);
   if (!fixes) co_return fixes.error();
   nlohmann::json list = nlohmann::json::array();
