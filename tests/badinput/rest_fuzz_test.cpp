@@ -149,6 +149,16 @@ fuzz_request next_request(request_generator& g, const json& control_points, cons
   return r;
 }
 
+// What an operator defines of the targets: everything but the corridor's live part (its anchor
+// and offset follow the station's set-ups, so they change while the fuzz runs).
+json defined_part(json targets) {
+  for (auto& t : targets) {
+    if (!t.contains("corridor")) continue;
+    for (const char* live : {"anchor", "anchored", "offset"}) t["corridor"].erase(live);
+  }
+  return targets;
+}
+
 // Checks one answer: no 5xx, every error a JSON {"error": {"code", "message"}}.
 std::string check_answer(const fuzz_request& r, const raw_answer& a) {
   if (a.status >= 500) return "a 5xx";
@@ -247,7 +257,9 @@ TEST(rest_fuzz, random_and_mutated_requests_against_the_running_service) {
                                            << service.serve().err();
       EXPECT_EQ(get_json(client, "/api/v1/control_points")["control_points"], control_points)
           << "after request " << i;
-      EXPECT_EQ(get_json(client, "/api/v1/targets")["targets"], targets) << "after request " << i;
+      EXPECT_EQ(defined_part(get_json(client, "/api/v1/targets")["targets"]),
+                defined_part(targets))
+          << "after request " << i;
     }
   }
   const double seconds =
