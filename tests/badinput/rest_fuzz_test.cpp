@@ -257,8 +257,7 @@ TEST(rest_fuzz, random_and_mutated_requests_against_the_running_service) {
                                            << service.serve().err();
       EXPECT_EQ(get_json(client, "/api/v1/control_points")["control_points"], control_points)
           << "after request " << i;
-      EXPECT_EQ(defined_part(get_json(client, "/api/v1/targets")["targets"]),
-                defined_part(targets))
+      EXPECT_EQ(defined_part(get_json(client, "/api/v1/targets")["targets"]), defined_part(targets))
           << "after request " << i;
     }
   }
