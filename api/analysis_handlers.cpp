@@ -1,7 +1,9 @@
 // analysis_handlers.cpp: passes and SVG plots of stored tracks, computed by service/analysis.
 #include "api/analysis_handlers.hpp"
 
+#include "service/analysis/availability_report.hpp"
 #include "service/analysis/passes.hpp"
+#include "service/hub/fix_json.hpp"
 #include "service/analysis/report_plots.hpp"
 
 #include <algorithm>
@@ -144,6 +146,50 @@ boost::asio::awaitable<service::result<api_response>> passes(request_context& ct
     }
   }
   co_return json_response({{"passes", std::move(list)}});
+}
+
+boost::asio::awaitable<service::result<api_response>> availability(request_context& ctx) {
+  const auto& q = ctx.target.query;
+  availability_query aq;
+  aq.target = ctx.params.at(0);
+  const auto from = q.get_time("from");
+  if (!from) co_return from.error();
+  const auto to = q.get_time("to");
+  if (!to) co_return to.error();
+  if (*from && *to && **from > **to) co_return failure{errc::malformed, "'from' is after 'to'"};
+  aq.from = *from;
+  aq.to = *to;
+  service::availability_options o;
+  const auto sigma_h = q.get_double("sigma_h");
+  if (!sigma_h) co_return sigma_h.error();
+  if (*sigma_h) {
+    if (!(**sigma_h > 0.0)) co_return failure{errc::malformed, "'sigma_h' must be > 0 (m)"};
+    o.sigma_h_max = **sigma_h;
+  }
+  const auto max_interval = q.get_double("max_interval");
+  if (!max_interval) co_return max_interval.error();
+  if (*max_interval) {
+    if (!(**max_interval > 0.0) || **max_interval > 86400.0)
+      co_return failure{errc::malformed, "'max_interval' must be > 0 and at most 86400 (s)"};
+    o.max_interval =
+        std::chrono::microseconds(static_cast<std::int64_t>(std::llround(**max_interval * 1e6)));
+  }
+  const auto in = co_await ctx.service.availability_inputs(aq);
+  if (!in) co_return in.error();
+  auto report = service::availability_report(aq.target, *in, aq.from, aq.to, o);
+  if (!report) {
+    // No fix of the target in the range: nothing to measure over.
+    report = nlohmann::json{
+        {"target", aq.target},
+        {"from", aq.from ? nlohmann::json(service::format_utc(*aq.from)) : nlohmann::json()},
+        {"to", aq.to ? nlohmann::json(service::format_utc(*aq.to)) : nlohmann::json()},
+        {"window_s", 0.0},
+        {"sigma_h_max", o.sigma_h_max},
+        {"max_interval_s", std::chrono::duration<double>(o.max_interval).count()},
+        {"stations", nlohmann::json::array()},
+        {"fused", nullptr}};
+  }
+  co_return json_response(*report);
 }
 
 boost::asio::awaitable<service::result<api_response>> plot_errors(request_context& ctx) {

@@ -3,6 +3,7 @@
 
 #include "drivers/instrument.hpp"
 #include "geo/types.hpp"
+#include "service/analysis/availability.hpp"
 #include "service/errors.hpp"
 #include "service/fix.hpp"
 #include "service/mqtt/mqtt_stats.hpp"
@@ -68,6 +69,12 @@ struct analysis_query {
   std::optional<time_point> from, to;
 };
 
+// GET /targets/{id}/availability: what the availability of a target is computed from.
+struct availability_query {
+  std::string target;
+  std::optional<time_point> from, to;
+};
+
 // POST /stations/{id}/commands.
 struct command_request {
   std::string station;
@@ -130,6 +137,12 @@ class backend {
   //  "ellipse":{"major","minor","azimuth"},"gyro_error_arcsec"}.
   // errc::unknown_target, errc::invalid_value (no truth given nor configured), db_unavailable
   virtual boost::asio::awaitable<result<nlohmann::json>> analysis(const analysis_query& query) = 0;
+
+  // The epochs and sigmas of every station's fixes of query.target and of its fused track, and
+  // the stations' state changes (service/analysis/availability.hpp).
+  // errc::unknown_target, errc::db_unavailable
+  virtual boost::asio::awaitable<result<service::availability_inputs>> availability_inputs(
+      const availability_query& query) = 0;
 
   // For `since` replay when the hub's memory no longer reaches back: the fixes of `station` with
   // seq > since_seq, oldest first, at most `limit` (from the store). errc::unknown_station

@@ -43,6 +43,8 @@ std::span<const route> routes() {
       route{http::verb::get, "/advances", access::read, "listAdvances", handlers::advances},
       route{http::verb::get, "/tracks", access::read, "getTracks", handlers::tracks},
       route{http::verb::get, "/analysis", access::read, "getAnalysis", handlers::analysis},
+      route{http::verb::get, "/targets/{id}/availability", access::read, "getTargetAvailability",
+            handlers::availability},
       route{http::verb::get, "/passes", access::read, "getPasses", handlers::passes},
       route{http::verb::get, "/plots/errors.svg", access::read, "getErrorPlot",
             handlers::plot_errors},

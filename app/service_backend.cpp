@@ -327,6 +327,17 @@ asio::awaitable<result<nlohmann::json>> service_backend::analysis(const analysis
   co_return service::to_json(service::analyse_track(query.target, positions, *query.truth, *cp));
 }
 
+asio::awaitable<result<service::availability_inputs>> service_backend::availability_inputs(
+    const availability_query& query) {
+  if (!nodes_.items()->target(query.target))
+    co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");
+  if (!store_.availability_inputs) co_return failure(errc::db_unavailable, "no database configured");
+  auto call = [this, query] {
+    return store_.availability_inputs(query);
+  };
+  co_return co_await blocking<service::availability_inputs>(std::move(call));
+}
+
 asio::awaitable<result<std::vector<service::fix>>> service_backend::fixes_since(
     std::string_view station, std::int64_t since_seq, std::size_t limit) {
   if (!nodes_.find(station))

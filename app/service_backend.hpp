@@ -20,6 +20,7 @@ struct store_queries {
   std::function<std::size_t()> queue_depth;
   std::function<std::vector<service::fix>(const api::track_query&)> tracks;
   std::function<std::vector<service::target_fix>(const api::track_query&)> target_track;
+  std::function<service::availability_inputs(const api::availability_query&)> availability_inputs;
   std::function<std::vector<service::fix>(std::string_view station, std::int64_t since,
                                           std::size_t limit)>
       fixes_since;
@@ -77,6 +78,8 @@ class service_backend final : public api::backend {
       const api::track_query& query) override;
   boost::asio::awaitable<service::result<nlohmann::json>> analysis(
       const api::analysis_query& query) override;
+  boost::asio::awaitable<service::result<service::availability_inputs>> availability_inputs(
+      const api::availability_query& query) override;
   boost::asio::awaitable<service::result<std::vector<service::fix>>> fixes_since(
       std::string_view station, std::int64_t since_seq, std::size_t limit) override;
   service::fix_hub& hub() override { return hub_; }

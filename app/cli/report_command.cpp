@@ -3,6 +3,7 @@
 #include "app/cli/command.hpp"
 #include "drivers/cli/options.hpp"
 #include "service/analysis/advances.hpp"
+#include "service/analysis/availability_report.hpp"
 #include "service/analysis/passes.hpp"
 #include "service/analysis/report_plots.hpp"
 #include "service/analysis/report_tables.hpp"
@@ -37,6 +38,7 @@ constexpr const char* usage_text =
     "       gyrorts report [--db URL] --truth-file FILE [--target ID]... [options]\n"
     "       gyrorts report [--db URL] --target ID --passes [options]\n"
     "       gyrorts report [--db URL] --advances [--station ID] [--from T] [--to T] [options]\n"
+    "       gyrorts report [--db URL] --availability --target ID [--from T] [--to T] [options]\n"
     "  --control-point N,E,H|ID  the control point distances refer to (an ID needs --config)\n"
     "  --config FILE             service config: the measuring station's first control point,\n"
     "                            the targets' corridors (the face direction for --passes)\n"
@@ -45,6 +47,8 @@ constexpr const char* usage_text =
     "  --svg DIR                 write errors.svg, scatter.svg and plan.svg there\n"
     "  --passes                  split the tracks into passes; --min-pass-length M (default 10)\n"
     "  --advances                the face advance per set-up and per day (of --station ID)\n"
+    "  --availability            the time a fix with sigma_h <= --sigma-h M (0.01) was there, per\n"
+    "                            station and fused; fixes --max-interval S (0.5) apart or less\n"
     "  --pretty                  indent the JSON (--format json prints one compact document)\n"
     "  -h, --help                this text     --version  the version and git commit\n"
     "  Exit: 0 done, 1 failed (no fixes in the range, the database), 2 bad usage or input.\n";
@@ -70,6 +74,8 @@ struct options {
   std::string svg_dir;
   bool passes = false;
   bool advances = false;
+  bool availability = false;
+  service::availability_options availability_options;
   std::string station;
   double min_pass_length = 10.0;
   bool pretty = false;
@@ -91,7 +97,7 @@ std::optional<geo::grid_point> parse_point(const std::string& text) {
 }
 
 options parse_args(std::span<char* const> args) {
-  static constexpr std::array<cli::option, 16> known{{
+  static constexpr std::array<cli::option, 19> known{{
       {"--db", "URL"},
       {"--target", "ID", true},
       {"--truth", "N,E,H"},
@@ -108,6 +114,9 @@ options parse_args(std::span<char* const> args) {
       {"--pretty", ""},
       {"--advances", ""},
       {"--station", "ID"},
+      {"--availability", ""},
+      {"--sigma-h", "M"},
+      {"--max-interval", "S"},
   }};
   options o;
   const auto parsed = cli::parse(args, known);
@@ -154,6 +163,18 @@ options parse_args(std::span<char* const> args) {
       o.passes = true;
     } else if (a == "--advances") {
       o.advances = true;
+    } else if (a == "--availability") {
+      o.availability = true;
+    } else if (a == "--sigma-h") {
+      o.availability_options.sigma_h_max = cli::to_double(a, v);
+      if (!(o.availability_options.sigma_h_max > 0.0))
+        throw usage_error("option '--sigma-h': must be a positive number of metres");
+    } else if (a == "--max-interval") {
+      const double s = cli::to_double(a, v);
+      if (!(s > 0.0) || s > 86400.0)
+        throw usage_error("option '--max-interval': must be a positive number of seconds");
+      o.availability_options.max_interval =
+          std::chrono::microseconds(static_cast<std::int64_t>(std::llround(s * 1e6)));
     } else if (a == "--station") {
       o.station = v;
       if (o.station.empty()) throw usage_error("option '--station' needs an id");
@@ -173,6 +194,12 @@ options parse_args(std::span<char* const> args) {
     return o;
   }
   if (!o.station.empty()) throw usage_error("--station goes with --advances");
+  if (o.availability) {
+    if (o.truth || !o.truth_file.empty() || o.passes)
+      throw usage_error("--availability takes no --truth, --truth-file or --passes");
+    if (o.targets.empty()) throw usage_error("--target ID is required");
+    return o;
+  }
   if (o.truth && !o.truth_file.empty()) throw usage_error("give --truth or --truth-file, not both");
   if (o.truth && o.targets.size() != 1) throw usage_error("--truth needs exactly one --target");
   if (o.truth_file.empty() && o.targets.empty()) throw usage_error("--target ID is required");
@@ -287,8 +314,33 @@ int run_advances(const options& o) {
   return 0;
 }
 
+// --availability: per target, the time a qualifying fix was there, per station and fused.
+int run_availability(const options& o) {
+  service::store::query_client db(o.db);
+  nlohmann::json objects = nlohmann::json::array();
+  for (const auto& id : o.targets) {
+    const auto report = service::availability_report(id, db.availability_inputs(id, o.from, o.to),
+                                                      o.from, o.to, o.availability_options);
+    if (!report) {
+      std::cerr << "gyrorts report: no fixes of target " << id << " in the range\n";
+      return 1;
+    }
+    objects.push_back(*report);
+  }
+  if (o.format == service::report_format::json) {
+    const nlohmann::json out =
+        o.targets.size() == 1 ? objects.front() : nlohmann::json{{"targets", objects}};
+    std::cout << (o.pretty ? out.dump(2) : out.dump()) << "\n";
+  } else {
+    for (std::size_t k = 0; k < objects.size(); ++k)
+      std::cout << (k ? "\n" : "") << service::format_availability(objects[k], o.format);
+  }
+  return 0;
+}
+
 int run(const options& o) {
   if (o.advances) return run_advances(o);
+  if (o.availability) return run_availability(o);
   std::optional<service::service_config> config;
   if (!o.config_path.empty()) {
     try {

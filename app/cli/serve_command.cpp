@@ -495,6 +495,9 @@ int serve_command(std::span<char* const> args) {
       service::store::track_query sq2{q.target, std::nullopt, q.from, q.to, q.limit};
       return queries->target_track(sq2);
     };
+    sq.availability_inputs = [&](const api::availability_query& q) {
+      return queries->availability_inputs(q.target, q.from, q.to);
+    };
     sq.fixes_since = [&](std::string_view station, std::int64_t since, std::size_t limit) {
       return queries->fixes_since(std::string(station), since, limit);
     };

@@ -7,4 +7,6 @@ target_sources(gyrorts_service PRIVATE
   report_plots.cpp
   report_tables.cpp
   svg_writer.cpp
+  availability.cpp
+  availability_report.cpp
 )

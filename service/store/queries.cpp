@@ -213,6 +213,70 @@ std::vector<service::fix> query_client::analysis_fixes(const std::string& target
   });
 }
 
+service::availability_inputs query_client::availability_inputs(const std::string& target,
+                                                              std::optional<time_point> from,
+                                                              std::optional<time_point> to) {
+  std::vector<std::string> params{target};
+  std::string fix_range, track_range, event_range;
+  if (from) {
+    params.push_back(std::to_string(to_micros(*from)));
+    const auto p = micros_to_timestamptz("$" + std::to_string(params.size()) + "::bigint");
+    fix_range += " AND measured_at >= " + p;
+    track_range += " AND t >= " + p;
+  }
+  if (to) {
+    params.push_back(std::to_string(to_micros(*to)));
+    const auto p = micros_to_timestamptz("$" + std::to_string(params.size()) + "::bigint");
+    fix_range += " AND measured_at <= " + p;
+    track_range += " AND t <= " + p;
+    event_range += " AND e.t <= " + p;
+  }
+  // Predicted (no distance), filter-rejected and stale-set-up fixes do not count (quality bits
+  // 2, 4, 8: service::quality_flag).
+  const std::string fixes_sql =
+      "SELECT station, " + timestamptz_to_micros("measured_at") +
+      ", sqrt(greatest(covariance[1], 0) + greatest(covariance[5], 0)), (quality & 14) = 0"
+      " FROM fixes WHERE target = $1" +
+      fix_range + " ORDER BY station, measured_at, seq";
+  const std::string track_sql = "SELECT " + timestamptz_to_micros("t") +
+                                ", sqrt(greatest(covariance[1], 0) + greatest(covariance[5], 0))"
+                                " FROM target_track WHERE target = $1" +
+                                track_range + " ORDER BY t, updated_by";
+  const std::string events_sql =
+      "SELECT e.station, " + timestamptz_to_micros("e.t") +
+      ", e.from_state, e.state, e.reason FROM events e"
+      " WHERE e.kind = 'state_change' AND e.station IN (SELECT DISTINCT station FROM fixes"
+      " WHERE target = $1" +
+      fix_range + ")" + event_range + " ORDER BY e.station, e.t, e.id";
+  return impl_->run([&](pqxx::transaction_base& tx) {
+    service::availability_inputs in;
+    const auto dyn = [&] { return pqxx::prepare::make_dynamic_params(params); };
+    for (const auto& r : tx.exec_params(fixes_sql, dyn())) {
+      const auto station = r[0].as<std::string>();
+      if (in.stations.empty() || in.stations.back().station != station)
+        in.stations.push_back({station, {}, {}});
+      in.stations.back().epochs.push_back(
+          {from_micros(r[1].as<std::int64_t>()), num(r[2]), r[3].as<bool>()});
+    }
+    for (const auto& r : tx.exec_params(track_sql, dyn()))
+      in.fused.push_back({from_micros(r[0].as<std::int64_t>()), num(r[1]), true});
+    for (const auto& r : tx.exec_params(events_sql, dyn())) {
+      const auto station = r[0].as<std::string>();
+      for (auto& s : in.stations) {
+        if (s.station != station) continue;
+        service::station_event e;
+        e.station = station;
+        e.t = from_micros(r[1].as<std::int64_t>());
+        e.from_state = r[2].as<std::string>();
+        e.state = r[3].as<std::string>();
+        e.reason = r[4].as<std::string>();
+        s.events.push_back(std::move(e));
+      }
+    }
+    return in;
+  });
+}
+
 std::vector<service::fix> query_client::fixes_since(const std::string& station,
                                                     std::int64_t since_seq, std::size_t limit) {
   const std::string sql = "SELECT " + fix_columns +

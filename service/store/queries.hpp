@@ -2,6 +2,7 @@
 // events, analysis inputs and the fixes since a seq, on a connection of their own.
 #pragma once
 
+#include "service/analysis/availability.hpp"
 #include "service/fix.hpp"
 #include "service/setup_record.hpp"
 #include "service/station_event.hpp"
@@ -52,6 +53,12 @@ class query_client {
   std::vector<service::fix> analysis_fixes(const std::string& target,
                                            std::optional<time_point> from = std::nullopt,
                                            std::optional<time_point> to = std::nullopt);
+  // What the availability of `target` needs over [from, to]: per station with a fix of it, the
+  // epochs and horizontal sigmas of those fixes and its state changes up to `to` (all before
+  // `from` too: the state at `from`); the fused track's epochs and sigmas.
+  service::availability_inputs availability_inputs(const std::string& target,
+                                                   std::optional<time_point> from = std::nullopt,
+                                                   std::optional<time_point> to = std::nullopt);
   // Fixes of `station` with seq > since_seq, by seq, at most `limit` (WebSocket replay).
   std::vector<service::fix> fixes_since(const std::string& station, std::int64_t since_seq,
                                         std::size_t limit);

@@ -1,6 +1,6 @@
 # tests/analysis: Tables 2-4, passes, SVG plots (unit) and `gyrorts report` on PostgreSQL (integration).
 gyrorts_add_test(analysis_unit_tests LABEL unit
-  SOURCES track_analysis_test.cpp passes_test.cpp svg_test.cpp
+  SOURCES track_analysis_test.cpp passes_test.cpp svg_test.cpp availability_test.cpp
   LIBS gyrorts_service)
 
 gyrorts_add_test(analysis_integration_tests LABEL integration TIMEOUT 180

@@ -1,6 +1,7 @@
 // memory_backend.cpp: the test service: a transition table, lists, a vector as the database.
 #include "tests/api/memory_backend.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -344,6 +345,28 @@ boost::asio::awaitable<result<std::vector<service::fix>>> memory_backend::tracks
     out.push_back(f);
   }
   co_return out;
+}
+
+boost::asio::awaitable<result<service::availability_inputs>> memory_backend::availability_inputs(
+    const availability_query& query) {
+  const std::lock_guard lock(mutex_);
+  if (!database_up_) co_return failure{errc::db_unavailable, "the database is down"};
+  if (!has_target_locked(query.target)) co_return failure{errc::unknown_target, "unknown target"};
+  std::map<std::string, std::vector<service::avail_epoch>> by_station;
+  for (const auto& f : database_) {
+    if (f.target != query.target) continue;
+    if (query.from && f.measured_at < *query.from) continue;
+    if (query.to && f.measured_at > *query.to) continue;
+    by_station[f.station].push_back(
+        {f.measured_at, std::sqrt(f.covariance[0] + f.covariance[4]), true});
+  }
+  service::availability_inputs in;
+  for (auto& [station, epochs] : by_station) {
+    std::sort(epochs.begin(), epochs.end(),
+              [](const auto& a, const auto& b) { return a.t < b.t; });
+    in.stations.push_back({station, std::move(epochs), {}});
+  }
+  co_return in;
 }
 
 boost::asio::awaitable<result<nlohmann::json>> memory_backend::analysis(

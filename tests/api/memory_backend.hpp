@@ -55,6 +55,9 @@ class memory_backend : public backend {
   boost::asio::awaitable<result<std::vector<service::target_fix>>> target_track(
       const track_query& query) override;
   boost::asio::awaitable<result<nlohmann::json>> analysis(const analysis_query& query) override;
+  // Its fixes' epochs and sigmas per station; no state changes, no fused track.
+  boost::asio::awaitable<result<service::availability_inputs>> availability_inputs(
+      const availability_query& query) override;
   boost::asio::awaitable<result<std::vector<service::fix>>> fixes_since(std::string_view station,
                                                                         std::int64_t since_seq,
                                                                         std::size_t limit) override;

@@ -49,3 +49,5 @@ e2e_add_test(e2e_site_tests TIMEOUT 300 SOURCES site_test.cpp)
 e2e_add_test(e2e_calibration_tests TIMEOUT 480 SOURCES calibration_test.cpp)
 # The whole face: one simulator of two stations, both tracking the one shearer.
 e2e_add_test(e2e_whole_face_tests TIMEOUT 420 SOURCES whole_face_test.cpp)
+# Availability on the whole face: the shearer passes a leg hiding it from one station.
+e2e_add_test(e2e_availability_tests TIMEOUT 360 SOURCES availability_test.cpp)

@@ -1,0 +1,108 @@
+// availability_test.cpp: the two-station face while the shearer passes a leg that hides it from
+// face-1: `gyrorts report --availability` finds the occlusion in face-1's gaps and the fused track
+// available at least as long as either station, and 99.5 % of the window.
+#include "tests/e2e/e2e_harness.hpp"
+
+namespace gyrorts::e2e {
+namespace {
+
+using std::chrono::seconds;
+
+// u (m along the shearer's path from its first point) of a grid position, on the scene's
+// straight-enough path: the chord from the first point to the last.
+double along_path(const json& scene, double northing, double easting) {
+  const auto& pts = scene["targets"][0]["path"]["points"];
+  const double n0 = pts.front()["northing"], e0 = pts.front()["easting"];
+  const double dn = pts.back()["northing"].get<double>() - n0;
+  const double de = pts.back()["easting"].get<double>() - e0;
+  const double len = std::hypot(dn, de);
+  return ((northing - n0) * dn + (easting - e0) * de) / len;
+}
+
+TEST(E2EAvailability, FusedCoversTheOcclusionOfOneStation) {
+  site_options o;
+  // The shearer starts at u = 48 m: it reaches leg-27m's shadow on face-1 (u 58.1-66.6 m, about
+  // 34 s at 0.25 m/s) some 40 s after the simulator starts, once both stations track.
+  auto scene = face_scene(o.rate_hz);
+  scene["targets"][0]["path"]["start_m"] = 48.0;
+  o.scene = {{"time_scale", 1000.0}, {"targets", scene["targets"]}};
+  face_site site(o);
+  ASSERT_EQ(site.stations.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k)
+    ASSERT_TRUE(site.flowing(k, 20, seconds(120))) << site.scene_stations[k] << " never tracked";
+
+  // Both stations tracking from here: the window's start.
+  std::int64_t from_us = 0;
+  for (std::size_t k = 0; k < 2; ++k)
+    from_us = std::max(from_us, iso_to_us(site.fixes(k).back()["t"]));
+
+  // Until the shearer is past the shadow (u > 72 m) and face-1 tracks it again.
+  const auto shearer_u = [&] {
+    for (const auto& t : site.sim.truth()["targets"])
+      return along_path(site.scene, t["northing"], t["easting"]);
+    return 0.0;
+  };
+  const auto state_of = [&](std::size_t k) {
+    const auto r = http_get(site.serve->port, "/api/v1/stations/" + site.stations[k], viewer_token);
+    return r.status == 200 ? r.doc()["state"].get<std::string>() : std::string();
+  };
+  ASSERT_LT(shearer_u(), 58.0) << "the shearer reached the shadow before both stations tracked";
+  ASSERT_TRUE(eventually([&] { return shearer_u() > 72.0; }, seconds(150), seconds(1)));
+  ASSERT_TRUE(eventually([&] { return state_of(0) == "tracking"; }, seconds(60), seconds(1)))
+      << site.stations[0] << " did not track again after the leg";
+  const auto again = site.fixes(0).size();
+  ASSERT_TRUE(site.flowing(0, 40, seconds(30)));
+  ASSERT_GT(site.fixes(0).size(), again);
+  std::int64_t to_us = iso_to_us(site.fixes(0).back()["t"]);
+  for (std::size_t k = 1; k < 2; ++k) to_us = std::min(to_us, iso_to_us(site.fixes(k).back()["t"]));
+  ASSERT_EQ(site.serve->stop(), 0);
+
+  const auto iso = [](std::int64_t us) {
+    const std::time_t s = us / 1000000;
+    std::tm tm{};
+    gmtime_r(&s, &tm);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%06lldZ", tm.tm_year + 1900,
+                  tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                  static_cast<long long>(us % 1000000));
+    return std::string(buf);
+  };
+  const auto out = site.dir / "availability.json";
+  test::child_process report({{GYRORTS_E2E_SERVE_BIN, "report", "--db", site.options.url,
+                               "--availability", "--target", site.target, "--from", iso(from_us),
+                               "--to", iso(to_us)},
+                              {},
+                              test::output::file(out),
+                              test::output::inherit()});
+  const auto status = report.wait(seconds(60));
+  ASSERT_TRUE(status && *status == 0) << "gyrorts report --availability failed";
+  const auto doc = json::parse(test::read_file(out));
+  SCOPED_TRACE(doc.dump(2));
+  EXPECT_GT(doc["window_s"].get<double>(), 40.0);
+  ASSERT_EQ(doc["stations"].size(), 2u);
+  ASSERT_TRUE(doc["fused"].is_object());
+  std::map<std::string, json> by_station;
+  for (const auto& s : doc["stations"]) by_station[s["source"].get<std::string>()] = s;
+  ASSERT_TRUE(by_station.count(site.stations[0]) && by_station.count(site.stations[1]));
+  const auto& hidden = by_station[site.stations[0]];
+  const auto& other = by_station[site.stations[1]];
+  const double fused = doc["fused"]["fraction"].get<double>();
+
+  // face-1 lost the shearer behind the leg for about 34 s: its longest gap, an occlusion.
+  ASSERT_TRUE(hidden["longest_gap"].is_object());
+  EXPECT_GT(hidden["longest_gap"]["duration_s"].get<double>(), 20.0);
+  EXPECT_EQ(hidden["longest_gap"]["cause"], "occlusion");
+  EXPECT_GT(hidden["by_cause"]["occlusion"]["seconds"].get<double>(), 20.0);
+  EXPECT_EQ(hidden["by_cause"]["resetup"]["seconds"].get<double>(), 0.0);
+  EXPECT_EQ(hidden["by_cause"]["link"]["seconds"].get<double>(), 0.0);
+  EXPECT_LT(hidden["fraction"].get<double>(), 0.9);
+  // The fused track: at least as available as either station alone, and 99.5 % of the window.
+  EXPECT_GE(fused, hidden["fraction"].get<double>());
+  EXPECT_GE(fused, other["fraction"].get<double>());
+  EXPECT_GE(fused, 0.995);
+  // face-2 saw the shearer all the while: no occlusion of its own longer than the fix interval.
+  EXPECT_GT(other["fraction"].get<double>(), 0.98);
+}
+
+}  // namespace
+}  // namespace gyrorts::e2e
