@@ -12,11 +12,14 @@ double seconds_of(avail_time::duration d) {
   return std::chrono::duration<double>(d).count();
 }
 
-// The gap (a, b) with its time split over `causes`.
-availability_gap split_gap(avail_time a, avail_time b, std::span<const cause_interval> causes) {
+// The gap (a, b) with its time split over `causes`; `coarse`: the epochs of the usable fixes in the
+// window whose sigma_h was above the threshold, sorted.
+availability_gap split_gap(avail_time a, avail_time b, std::span<const cause_interval> causes,
+                           std::span<const avail_time> coarse) {
   struct piece {
     avail_time lo, hi;
     std::optional<gap_cause> cause;
+    bool from_event = false;  // covered by a cause interval (not by coarse fixes)
   };
   std::vector<piece> pieces;
   avail_time at = a;
@@ -25,15 +28,36 @@ availability_gap split_gap(avail_time a, avail_time b, std::span<const cause_int
     const auto lo = std::max(a, c.start), hi = std::min(b, c.end);
     if (lo >= hi) continue;
     if (lo > at) pieces.push_back({at, lo, std::nullopt});
-    pieces.push_back({lo, hi, c.cause});
+    pieces.push_back({lo, hi, c.cause, true});
     at = std::max(at, hi);
   }
   if (at < b) pieces.push_back({at, b, std::nullopt});
-  // Uncovered time before the first covered piece takes its cause, later uncovered time the
-  // cause of the covered piece before it.
+  // An uncovered piece with coarse fixes in it: precision from its first such fix to its last
+  // (or to the piece's end where the gap ends there, from its start where the gap starts there).
+  std::vector<piece> split;
+  for (const auto& p : pieces) {
+    if (p.cause) {
+      split.push_back(p);
+      continue;
+    }
+    const auto lo = std::lower_bound(coarse.begin(), coarse.end(), p.lo);
+    const auto hi = std::lower_bound(coarse.begin(), coarse.end(), p.hi);
+    if (lo == hi) {
+      split.push_back(p);
+      continue;
+    }
+    const avail_time first = p.lo == a ? a : *lo;
+    const avail_time last = p.hi == b ? b : *(hi - 1);
+    if (first > p.lo) split.push_back({p.lo, first, std::nullopt});
+    if (last > first) split.push_back({first, last, gap_cause::precision});
+    if (p.hi > last) split.push_back({last, p.hi, std::nullopt});
+  }
+  pieces = std::move(split);
+  // Uncovered time before the first piece a cause interval covers takes its cause, later
+  // uncovered time the cause of the one before it.
   std::optional<gap_cause> first;
   for (const auto& p : pieces)
-    if (p.cause) {
+    if (p.from_event) {
       first = p.cause;
       break;
     }
@@ -43,7 +67,7 @@ availability_gap split_gap(avail_time a, avail_time b, std::span<const cause_int
   g.end = b;
   g.duration_s = seconds_of(b - a);
   for (const auto& p : pieces) {
-    if (p.cause) last = p.cause;
+    if (p.from_event) last = p.cause;
     const auto cause = p.cause ? *p.cause : last.value_or(gap_cause::other);
     g.seconds[static_cast<std::size_t>(cause)] += seconds_of(p.hi - p.lo);
   }
@@ -92,6 +116,7 @@ int strength(gap_cause c) {
       return 2;
     case gap_cause::occlusion:
       return 1;
+    case gap_cause::precision:
     case gap_cause::other:
       return 0;
   }
@@ -107,8 +132,8 @@ std::optional<gap_cause> cause_at(const std::vector<cause_interval>& intervals, 
 }  // namespace
 
 std::string_view to_string(gap_cause cause) {
-  static constexpr std::array<std::string_view, gap_cause_count> names{"occlusion", "resetup",
-                                                                       "link", "other"};
+  static constexpr std::array<std::string_view, gap_cause_count> names{
+      "occlusion", "resetup", "link", "precision", "other"};
   return names.at(static_cast<std::size_t>(cause));
 }
 
@@ -118,8 +143,12 @@ availability_result compute_availability(std::span<const avail_epoch> epochs,
   availability_result r;
   if (to < from) to = from;
   r.window_s = seconds_of(to - from);
+  std::vector<avail_time> coarse;
+  for (const auto& e : epochs)
+    if (e.t >= from && e.t <= to && e.usable && !(e.sigma_h <= options.sigma_h_max))
+      coarse.push_back(e.t);
   const auto add_gap = [&](avail_time a, avail_time b) {
-    r.gaps.push_back(split_gap(a, b, causes));
+    r.gaps.push_back(split_gap(a, b, causes, coarse));
   };
   avail_time previous = from;
   for (const auto& e : epochs) {

@@ -16,14 +16,17 @@
 namespace gyrorts::service {
 
 // Why a source had no qualifying fix (docs/analysis.md, "Availability").
-enum class gap_cause : std::uint8_t { occlusion, resetup, link, other };
-inline constexpr std::size_t gap_cause_count = 4;
+// precision: the station tracked, but its fixes' sigma_h was above the threshold (a long sight, a
+// weak set-up); other: nothing recorded says why.
+enum class gap_cause : std::uint8_t { occlusion, resetup, link, precision, other };
+inline constexpr std::size_t gap_cause_count = 5;
 std::string_view to_string(gap_cause cause);
 
 using avail_time = std::chrono::system_clock::time_point;
 
-// One fix epoch of a source (a station's fixes, or the fused track) with its horizontal sigma
-// sqrt(sigma_n^2 + sigma_e^2), m; `usable` false for a fix that does not count whatever its
+// One fix epoch of a source (a station's fixes, or the fused track) with its horizontal sigma, m:
+// the semi-major axis of its standard error ellipse (the largest standard deviation in any
+// horizontal direction); `usable` false for a fix that does not count whatever its
 // sigma (predicted, rejected by the filter, measured on a stale set-up).
 struct avail_epoch {
   avail_time t;
@@ -65,9 +68,11 @@ struct availability_result {
 
 // `epochs` sorted by t; those outside [from, to] are ignored. A gap is the span between two
 // consecutive qualifying epochs (the window's ends included as bounds) longer than max_interval;
-// all of it is unavailable. Its time is split over `causes`: time no interval covers takes the
-// cause of the covered piece after it within the gap (before the first covered piece), else of the
-// one before it; a gap no interval touches is `other`.
+// all of it is unavailable. Its time is split over `causes`: time no interval covers is
+// `precision` when a usable fix too coarse for the threshold fell in it (between its first such
+// fix and its last, the gap's ends included when it has one), else it takes the cause of the
+// covered piece after it within the gap (before the first covered piece), else of the one before
+// it, else `other`.
 availability_result compute_availability(std::span<const avail_epoch> epochs,
                                          std::span<const cause_interval> causes, avail_time from,
                                          avail_time to, const availability_options& options);

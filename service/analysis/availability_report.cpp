@@ -96,7 +96,8 @@ std::optional<nlohmann::json> availability_report(const std::string& target,
 std::string format_availability(const nlohmann::json& report, report_format format) {
   std::vector<std::vector<std::string>> t{
       {"Source", "Fixes", "Qualifying", "Available (%)", "Gap time (s)", "Gaps",
-       "Longest gap (s)", "Its cause", "Occlusion (s)", "Re-set-up (s)", "Link (s)", "Other (s)"}};
+       "Longest gap (s)", "Its cause", "Occlusion (s)", "Re-set-up (s)", "Link (s)", "Precision (s)",
+       "Other (s)"}};
   std::vector<nlohmann::json> sources(report["stations"].begin(), report["stations"].end());
   if (!report["fused"].is_null()) sources.push_back(report["fused"]);
   struct listed {
@@ -116,6 +117,7 @@ std::string format_availability(const nlohmann::json& report, report_format form
                  fixed(c["occlusion"]["seconds"].get<double>(), 1),
                  fixed(c["resetup"]["seconds"].get<double>(), 1),
                  fixed(c["link"]["seconds"].get<double>(), 1),
+                 fixed(c["precision"]["seconds"].get<double>(), 1),
                  fixed(c["other"]["seconds"].get<double>(), 1)});
     for (const auto& g : s["gaps"]) gaps.push_back({s["source"].get<std::string>(), g});
   }

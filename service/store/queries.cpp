@@ -231,17 +231,18 @@ service::availability_inputs query_client::availability_inputs(const std::string
     track_range += " AND t <= " + p;
     event_range += " AND e.t <= " + p;
   }
-  // Predicted (no distance), filter-rejected and stale-set-up fixes do not count (quality bits
-  // 2, 4, 8: service::quality_flag).
-  const std::string fixes_sql =
-      "SELECT station, " + timestamptz_to_micros("measured_at") +
-      ", sqrt(greatest(covariance[1], 0) + greatest(covariance[5], 0)), (quality & 14) = 0"
-      " FROM fixes WHERE target = $1" +
-      fix_range + " ORDER BY station, measured_at, seq";
-  const std::string track_sql = "SELECT " + timestamptz_to_micros("t") +
-                                ", sqrt(greatest(covariance[1], 0) + greatest(covariance[5], 0))"
-                                " FROM target_track WHERE target = $1" +
-                                track_range + " ORDER BY t, updated_by";
+  // sigma_h: the semi-major axis of the horizontal standard error ellipse, the square root of the
+  // larger eigenvalue of the (N, E) block. Predicted (no distance), filter-rejected and
+  // stale-set-up fixes do not count (quality bits 2, 4, 8: service::quality_flag).
+  const std::string sigma_h =
+      "sqrt(greatest((covariance[1] + covariance[5]) / 2 + sqrt(((covariance[1] - covariance[5]) /"
+      " 2) ^ 2 + covariance[2] ^ 2), 0))";
+  const std::string fixes_sql = "SELECT station, " + timestamptz_to_micros("measured_at") + ", " +
+                                sigma_h + ", (quality & 14) = 0 FROM fixes WHERE target = $1" +
+                                fix_range + " ORDER BY station, measured_at, seq";
+  const std::string track_sql = "SELECT " + timestamptz_to_micros("t") + ", " + sigma_h +
+                                " FROM target_track WHERE target = $1" + track_range +
+                                " ORDER BY t, updated_by";
   const std::string events_sql =
       "SELECT e.station, " + timestamptz_to_micros("e.t") +
       ", e.from_state, e.state, e.reason FROM events e"

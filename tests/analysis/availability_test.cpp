@@ -76,15 +76,19 @@ TEST(Availability, GapsAndFraction) {
   EXPECT_EQ(r.gaps[1].start, at(7.75));
   EXPECT_EQ(r.gaps[1].end, at(8.5));
   EXPECT_DOUBLE_EQ(r.gaps[1].duration_s, 0.75);
-  EXPECT_EQ(r.gaps[1].cause, gap_cause::other);  // no interval touches it
+  // No interval touches it; the 8.25 s fix in it was usable but too coarse: precision.
+  EXPECT_EQ(r.gaps[1].cause, gap_cause::precision);
+  EXPECT_DOUBLE_EQ(r.gaps[1].seconds[idx(gap_cause::precision)], 0.75);
   EXPECT_DOUBLE_EQ(r.available_s, 6.25);
   EXPECT_DOUBLE_EQ(r.fraction, 0.625);
   EXPECT_DOUBLE_EQ(r.seconds_by_cause[idx(gap_cause::occlusion)], 2.0);
   EXPECT_DOUBLE_EQ(r.seconds_by_cause[idx(gap_cause::resetup)], 1.0);
   EXPECT_DOUBLE_EQ(r.seconds_by_cause[idx(gap_cause::link)], 0.0);
-  EXPECT_DOUBLE_EQ(r.seconds_by_cause[idx(gap_cause::other)], 0.75);
+  EXPECT_DOUBLE_EQ(r.seconds_by_cause[idx(gap_cause::precision)], 0.75);
+  EXPECT_DOUBLE_EQ(r.seconds_by_cause[idx(gap_cause::other)], 0.0);
   EXPECT_EQ(r.gaps_by_cause[idx(gap_cause::occlusion)], 1u);
-  EXPECT_EQ(r.gaps_by_cause[idx(gap_cause::other)], 1u);
+  EXPECT_EQ(r.gaps_by_cause[idx(gap_cause::precision)], 1u);
+  EXPECT_EQ(r.gaps_by_cause[idx(gap_cause::other)], 0u);
   EXPECT_EQ(r.gaps_by_cause[idx(gap_cause::resetup)], 0u);
   ASSERT_TRUE(r.longest);
   EXPECT_EQ(r.longest->start, at(2.0));
@@ -105,6 +109,22 @@ TEST(Availability, OptionsMoveTheGaps) {
   ASSERT_EQ(r.gaps.size(), 1u);
   EXPECT_DOUBLE_EQ(r.fraction, 0.7);
   EXPECT_EQ(r.gaps[0].cause, gap_cause::other);
+}
+
+// A gap (0, 6) of qualifying fixes: fixes too coarse at 1, 1.5 and 2 s, the station lost the
+// target at 3 s and tracked again at 5 s. [0, 2): precision (from the gap's start to its last coarse
+// fix), [2, 3): uncovered, before the occlusion: occlusion; [3, 5) occlusion; [5, 6) after it.
+TEST(Availability, PrecisionBeforeAnOcclusion) {
+  const std::vector<avail_epoch> e{{at(0), 0.004, true},  {at(1), 0.02, true},
+                                   {at(1.5), 0.02, true}, {at(2), 0.02, true},
+                                   {at(2.5), 0.001, false}, {at(6), 0.004, true}};
+  const std::vector<cause_interval> causes{{at(3), at(5), gap_cause::occlusion}};
+  const auto r = service::compute_availability(e, causes, at(0), at(6), {});
+  ASSERT_EQ(r.gaps.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.gaps[0].seconds[idx(gap_cause::precision)], 2.0);
+  EXPECT_DOUBLE_EQ(r.gaps[0].seconds[idx(gap_cause::occlusion)], 4.0);
+  EXPECT_EQ(r.gaps[0].cause, gap_cause::occlusion);
+  EXPECT_DOUBLE_EQ(r.fraction, 0.0);
 }
 
 // Fixes every 0.5 s over [1, 9] in a window [0, 10] (and two outside it): 1 s missing at each end,

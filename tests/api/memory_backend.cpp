@@ -357,8 +357,9 @@ boost::asio::awaitable<result<service::availability_inputs>> memory_backend::ava
     if (f.target != query.target) continue;
     if (query.from && f.measured_at < *query.from) continue;
     if (query.to && f.measured_at > *query.to) continue;
-    by_station[f.station].push_back(
-        {f.measured_at, std::sqrt(f.covariance[0] + f.covariance[4]), true});
+    const double a = f.covariance[0], b = f.covariance[1], c = f.covariance[4];
+    const double major = (a + c) / 2 + std::sqrt((a - c) * (a - c) / 4 + b * b);
+    by_station[f.station].push_back({f.measured_at, std::sqrt(std::max(major, 0.0)), true});
   }
   service::availability_inputs in;
   for (auto& [station, epochs] : by_station) {
