@@ -164,6 +164,21 @@ control_answer post_reboot(simulator& sim, const nlohmann::json& body) {
   return json_answer(200, {{"busy_until", format_iso8601(sim.clock().to_utc(until))}});
 }
 
+// A support that slips: the station moves and its instrument does not notice (no tilt change, no
+// lock loss). At most 10 m in each axis.
+control_answer post_shift(simulator& sim, const nlohmann::json& body) {
+  const field_reader r(body, "");
+  const std::size_t station = station_of(sim, r);
+  const double dn = r.number("north_m", 0.0, -10.0, 10.0);
+  const double de = r.number("east_m", 0.0, -10.0, 10.0);
+  const double dh = r.number("height_m", 0.0, -10.0, 10.0);
+  r.finish();
+  const sim_time now = sim.now();
+  sim.engine(station).shift(now, dn, de, dh);
+  return json_answer(200, {{"t", format_iso8601(sim.clock().to_utc(now))},
+                           {"station", sim.truth().station_json(station, now)}});
+}
+
 control_answer post_params(simulator& sim, const nlohmann::json& body) {
   nlohmann::json applied = nlohmann::json::array();
   for (const auto& [name, value] : body.items()) {
@@ -220,7 +235,8 @@ control_answer route_control(simulator& sim, std::string_view method, std::strin
       return json_answer(200, sim.document());
     }
     if (path == "/station/advance" || path == "/fault/drop" || path == "/fault/stall" ||
-        path == "/fault/garbage" || path == "/fault/reboot" || path == "/params") {
+        path == "/fault/garbage" || path == "/fault/reboot" || path == "/fault/shift" ||
+        path == "/params") {
       if (!post) return error_answer(405, "", "use POST");
       const auto json = parse_body(body);
       if (path == "/station/advance") return post_advance(sim, json);
@@ -228,6 +244,7 @@ control_answer route_control(simulator& sim, std::string_view method, std::strin
       if (path == "/fault/stall") return post_stall(sim, json);
       if (path == "/fault/garbage") return post_garbage(sim, json);
       if (path == "/fault/reboot") return post_reboot(sim, json);
+      if (path == "/fault/shift") return post_shift(sim, json);
       return post_params(sim, json);
     }
     return error_answer(404, "", "no such endpoint: " + std::string(path));

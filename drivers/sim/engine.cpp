@@ -174,6 +174,11 @@ void instrument_engine::advance(sim_time now, std::optional<double> distance) {
   if (gyro_.state == op_state::running) gyro_.state = op_state::failed;
 }
 
+void instrument_engine::shift(sim_time now, double dn, double de, double dh) {
+  advance_to(now);
+  truth_->shift(station_, now, dn, de, dh);
+}
+
 void instrument_engine::reboot(sim_time now, double busy_seconds) {
   advance_to(now);
   lose_lock(now);

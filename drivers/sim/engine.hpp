@@ -67,6 +67,9 @@ class instrument_engine {
   // Control operations (the HTTP endpoint).
   void advance(sim_time now, std::optional<double> distance);
   void reboot(sim_time now, double busy_seconds);
+  // The station moves by (dn, de, dh) m without a tilt change or a lock loss: nothing on the
+  // instrument shows it (a support that slipped).
+  void shift(sim_time now, double dn, double de, double dh);
   // Replaces the run-time sections of the scene (validated by the caller).
   void apply_params(sim_time now, const scene& updated);
 

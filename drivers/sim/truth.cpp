@@ -140,6 +140,15 @@ const station_epoch& truth_model::advance(std::size_t station, sim_time t, doubl
   return e;
 }
 
+const station_epoch& truth_model::shift(std::size_t station, sim_time t, double dn, double de,
+                                        double dh) {
+  auto& e = open_epoch(station, t);
+  e.position.northing += dn;
+  e.position.easting += de;
+  e.position.height += dh;
+  return e;
+}
+
 void truth_model::set_orientation(std::size_t station, sim_time t, double omega) {
   open_epoch(station, t).orientation = geo::normalize_2pi(omega);
 }

@@ -76,6 +76,9 @@ class truth_model {
   const station_epoch& advance(sim_time t, double distance, double height_change, double rotation) {
     return advance(0, t, distance, height_change, rotation);
   }
+  // A silent shift of `station` at t (its support slipped): the mark moves by (dn, de, dh), the
+  // circle keeps its grid orientation, and nothing else moves.
+  const station_epoch& shift(std::size_t station, sim_time t, double dn, double de, double dh);
   // TMC_SetOrientation (or a reboot) at t: the station's circle zero now points at grid azimuth
   // omega.
   void set_orientation(std::size_t station, sim_time t, double omega);

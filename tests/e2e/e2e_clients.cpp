@@ -156,6 +156,21 @@ std::vector<db_fix> db_fixes(const std::string& url, const std::string& station)
   return out;
 }
 
+std::vector<db_target_fix> db_target_track(const std::string& url, const std::string& target) {
+  pqxx::connection c(url);
+  pqxx::nontransaction tx(c);
+  std::vector<db_target_fix> out;
+  for (const auto& r : tx.exec_params(
+           "SELECT (extract(epoch FROM t) * 1000000)::bigint, updated_by, northing, easting, "
+           "height, sqrt(covariance[1] + covariance[5]), cardinality(stations) FROM target_track "
+           "WHERE target = $1 ORDER BY t, updated_by",
+           target))
+    out.push_back({r[0].as<std::int64_t>(), r[1].as<std::string>(), r[2].as<double>(),
+                   r[3].as<double>(), r[4].as<double>(), r[5].as<double>(),
+                   r[6].as<std::size_t>()});
+  return out;
+}
+
 std::int64_t db_count(const std::string& url, const std::string& sql, const std::string& station) {
   pqxx::connection c(url);
   pqxx::nontransaction tx(c);

@@ -72,6 +72,18 @@ struct db_fix {
 // Every fix of `station`, by seq.
 std::vector<db_fix> db_fixes(const std::string& url, const std::string& station);
 
+// A stored update of a fused track, as PostgreSQL holds it.
+struct db_target_fix {
+  std::int64_t t_us = 0;  // microseconds since the epoch
+  std::string updated_by;
+  double northing = 0, easting = 0, height = 0;
+  double sigma_h = 0;  // m, sqrt(C_nn + C_ee)
+  std::size_t stations = 0;
+};
+
+// Every update of `target`'s fused track, by epoch.
+std::vector<db_target_fix> db_target_track(const std::string& url, const std::string& target);
+
 // One value of a query with the station as $1.
 std::int64_t db_count(const std::string& url, const std::string& sql, const std::string& station);
 

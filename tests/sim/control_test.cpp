@@ -88,6 +88,31 @@ TEST(Control, FaultsAndErrors) {
   EXPECT_EQ(route_control(sim, "GET", "/scene", "").status, 200);
 }
 
+TEST(Control, AShiftMovesTheStationAndNothingOnTheInstrumentShowsIt) {
+  simulator sim(test::base_scene(), 1, "");
+  const auto before = body_of(route_control(sim, "GET", "/truth", ""))["station"];
+  const auto status_before = body_of(route_control(sim, "GET", "/status", ""));
+  auto a = route_control(sim, "POST", "/fault/shift",
+                         R"({"north_m": 0.05, "east_m": -0.03, "height_m": 0.01})");
+  ASSERT_EQ(a.status, 200) << a.body;
+  const auto after = body_of(route_control(sim, "GET", "/truth", ""))["station"];
+  EXPECT_NEAR(after["northing"].get<double>() - before["northing"].get<double>(), 0.05, 1e-9);
+  EXPECT_NEAR(after["easting"].get<double>() - before["easting"].get<double>(), -0.03, 1e-9);
+  EXPECT_NEAR(after["height"].get<double>() - before["height"].get<double>(), 0.01, 1e-9);
+  EXPECT_EQ(after["orientation_rad"], before["orientation_rad"]);
+  const auto status_after = body_of(route_control(sim, "GET", "/status", ""));
+  EXPECT_EQ(status_after["incline"], status_before["incline"]);
+  EXPECT_EQ(status_after["lock"], status_before["lock"]);
+  // Out of range, a stray key, a station the scene does not have: 400 naming it, nothing moved.
+  a = route_control(sim, "POST", "/fault/shift", R"({"north_m": 11})");
+  EXPECT_EQ(a.status, 400);
+  EXPECT_EQ(body_of(a)["key"], "/north_m");
+  EXPECT_EQ(route_control(sim, "POST", "/fault/shift", R"({"up_m": 1})").status, 400);
+  EXPECT_EQ(route_control(sim, "POST", "/fault/shift", R"({"station": "nope"})").status, 400);
+  EXPECT_EQ(route_control(sim, "GET", "/fault/shift", "").status, 405);
+  EXPECT_EQ(body_of(route_control(sim, "GET", "/truth", ""))["station"], after);
+}
+
 TEST(Control, LinesRepliesAndGarbage) {
   simulator sim(test::base_scene(), 1, "");
   auto out = sim.on_line(std::string("%R1Q,5003:"));
