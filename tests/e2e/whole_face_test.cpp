@@ -157,6 +157,37 @@ TEST(E2EWholeFace, FusedTrackFollowsTheTruthAndASlipRaisesTheAlert) {
   std::cout << "fused track: " << n << " updates before the slip: RMSE " << rmse * 1000
             << " mm (horizontal " << rmse_h * 1000 << " mm), worst " << worst * 1000 << " mm; "
             << both << " holding both stations: RMSE " << rmse_both * 1000 << " mm\n";
+  // Each station's own fixes before the slip, joined to the truth by epoch and by the served
+  // distance (free of any epoch error), with the error split along and across the path.
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto rows = db_fixes(site.options.url, site.stations[k]);
+    std::vector<double> along, across, up;
+    for (const auto& r : rows) {
+      if (r.measured_us >= shifted_us) break;
+      const auto p = truth.at(r.measured_us);
+      const auto q = truth.at(r.measured_us + 100000);
+      if (!p || !q) continue;
+      const double vn = (*q)[0] - (*p)[0], ve = (*q)[1] - (*p)[1];
+      const double v = std::hypot(vn, ve);
+      if (v < 1e-4) continue;
+      const double dn = r.northing - (*p)[0], de = r.easting - (*p)[1];
+      along.push_back((dn * vn + de * ve) / v);
+      across.push_back((-dn * ve + de * vn) / v);
+      up.push_back(r.height - (*p)[2]);
+    }
+    const auto median_of = [](std::vector<double> x) {
+      if (x.empty()) return 0.0;
+      std::sort(x.begin(), x.end());
+      return x[x.size() / 2];
+    };
+    const auto [by_distance, joined] =
+        median_error(site.sim.truth_log, rows, 0, site.scene_stations[k]);
+    std::cout << site.scene_stations[k] << ": " << along.size()
+              << " fixes by epoch: median along the path " << median_of(along) * 1000
+              << " mm, across " << median_of(across) * 1000 << " mm, height "
+              << median_of(up) * 1000 << " mm; by distance (" << joined << "): median "
+              << by_distance * 1000 << " mm\n";
+  }
   EXPECT_LT(rmse, 0.01);
   EXPECT_LT(rmse_both, 0.01);
   EXPECT_EQ(updaters.size(), 2u) << "both stations' fixes update the fused track";
