@@ -125,6 +125,9 @@ TEST(E2EWholeFace, FusedTrackFollowsTheTruthAndASlipRaisesTheAlert) {
   EXPECT_TRUE(site.streams[1]->wait_for(raised, std::chrono::milliseconds(30000)))
       << "no consistency alert on " << site.stations[1] << " within 30 s of the slip";
   EXPECT_TRUE(raised(site.streams[0]->messages())) << "the alert names both stations to both";
+  for (const auto& a : alerts_in(site.streams[1]->messages()))
+    std::cout << "alert " << static_cast<double>(iso_to_us(a["t"]) - shifted_us) / 1e6
+              << " s after the slip: " << a["reason"].get<std::string>() << "\n";
   ASSERT_EQ(site.serve->stop(), 0);
 
   // The fused track before the slip against the truth (interpolated at each update's epoch).
