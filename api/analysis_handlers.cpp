@@ -3,8 +3,8 @@
 
 #include "service/analysis/availability_report.hpp"
 #include "service/analysis/passes.hpp"
-#include "service/hub/fix_json.hpp"
 #include "service/analysis/report_plots.hpp"
+#include "service/hub/fix_json.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -10,8 +10,9 @@ namespace gyrorts::api::handlers {
 // separated list), else of every configured target.
 boost::asio::awaitable<service::result<api_response>> passes(request_context& ctx);
 
-// GET /targets/{id}/availability: the availability of the target per station and fused (service::availability_report): 400 naming
-// a bad parameter (from, to, sigma_h, max_interval), 404 an unknown target.
+// GET /targets/{id}/availability: the availability of the target per station and fused
+// (service::availability_report): 400 naming a bad parameter (from, to, sigma_h, max_interval), 404
+// an unknown target.
 boost::asio::awaitable<service::result<api_response>> availability(request_context& ctx);
 
 // image/svg+xml: Fig. 14, Fig. 16 and the plan view of the same targets.

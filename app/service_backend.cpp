@@ -331,7 +331,8 @@ asio::awaitable<result<service::availability_inputs>> service_backend::availabil
     const availability_query& query) {
   if (!nodes_.items()->target(query.target))
     co_return failure(errc::unknown_target, "unknown target \"" + query.target + "\"");
-  if (!store_.availability_inputs) co_return failure(errc::db_unavailable, "no database configured");
+  if (!store_.availability_inputs)
+    co_return failure(errc::db_unavailable, "no database configured");
   auto call = [this, query] {
     return store_.availability_inputs(query);
   };

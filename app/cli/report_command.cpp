@@ -320,7 +320,7 @@ int run_availability(const options& o) {
   nlohmann::json objects = nlohmann::json::array();
   for (const auto& id : o.targets) {
     const auto report = service::availability_report(id, db.availability_inputs(id, o.from, o.to),
-                                                      o.from, o.to, o.availability_options);
+                                                     o.from, o.to, o.availability_options);
     if (!report) {
       std::cerr << "gyrorts report: no fixes of target " << id << " in the range\n";
       return 1;

@@ -41,8 +41,9 @@ struct cause_interval {
 };
 
 struct availability_options {
-  double sigma_h_max = 0.01;                     // m: a fix qualifies with sigma_h <= this
-  std::chrono::microseconds max_interval{500000};  // consecutive qualifying fixes further apart: a gap
+  double sigma_h_max = 0.01;  // m: a fix qualifies with sigma_h <= this
+  std::chrono::microseconds max_interval{
+      500000};  // consecutive qualifying fixes further apart: a gap
 };
 
 // A gap: from the qualifying fix (or the window's start) before it to the one (or the window's
@@ -60,9 +61,9 @@ struct availability_result {
   double fraction = 0.0;     // available_s / window_s (1 for an empty window)
   std::size_t fixes = 0;     // epochs in the window
   std::size_t qualifying = 0;
-  std::vector<availability_gap> gaps;          // in time order
-  std::optional<availability_gap> longest;     // the first of the longest
-  std::array<double, gap_cause_count> seconds_by_cause{};  // all gaps' time per cause
+  std::vector<availability_gap> gaps;                        // in time order
+  std::optional<availability_gap> longest;                   // the first of the longest
+  std::array<double, gap_cause_count> seconds_by_cause{};    // all gaps' time per cause
   std::array<std::size_t, gap_cause_count> gaps_by_cause{};  // gaps per (largest-share) cause
 };
 
@@ -97,8 +98,8 @@ std::vector<cause_interval> fused_cause_intervals(
 struct availability_inputs {
   struct station_rows {
     std::string station;
-    std::vector<avail_epoch> epochs;     // its fixes of the target, oldest first
-    std::vector<station_event> events;   // its state changes, oldest first
+    std::vector<avail_epoch> epochs;    // its fixes of the target, oldest first
+    std::vector<station_event> events;  // its state changes, oldest first
   };
   std::vector<station_rows> stations;  // every station with a fix of the target, by id
   std::vector<avail_epoch> fused;      // the fused track (target_track), oldest first

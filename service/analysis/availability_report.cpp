@@ -74,8 +74,8 @@ std::optional<nlohmann::json> availability_report(const std::string& target,
   std::vector<std::vector<cause_interval>> causes;
   for (const auto& s : in.stations) {
     causes.push_back(station_cause_intervals(s.events, a, b));
-    stations.push_back(source_json(s.station,
-                                   compute_availability(s.epochs, causes.back(), a, b, options)));
+    stations.push_back(
+        source_json(s.station, compute_availability(s.epochs, causes.back(), a, b, options)));
   }
   nlohmann::json fused(nullptr);
   if (!in.fused.empty()) {
@@ -95,9 +95,8 @@ std::optional<nlohmann::json> availability_report(const std::string& target,
 
 std::string format_availability(const nlohmann::json& report, report_format format) {
   std::vector<std::vector<std::string>> t{
-      {"Source", "Fixes", "Qualifying", "Available (%)", "Gap time (s)", "Gaps",
-       "Longest gap (s)", "Its cause", "Occlusion (s)", "Re-set-up (s)", "Link (s)", "Precision (s)",
-       "Other (s)"}};
+      {"Source", "Fixes", "Qualifying", "Available (%)", "Gap time (s)", "Gaps", "Longest gap (s)",
+       "Its cause", "Occlusion (s)", "Re-set-up (s)", "Link (s)", "Precision (s)", "Other (s)"}};
   std::vector<nlohmann::json> sources(report["stations"].begin(), report["stations"].end());
   if (!report["fused"].is_null()) sources.push_back(report["fused"]);
   struct listed {
@@ -125,12 +124,12 @@ std::string format_availability(const nlohmann::json& report, report_format form
     return x.gap["duration_s"].get<double>() > y.gap["duration_s"].get<double>();
   });
   const bool md = format == report_format::markdown;
-  std::string out = (md ? "### " : "") + std::string("Availability of ") +
-                    report["target"].get<std::string>() + ": " +
-                    report["from"].get<std::string>() + " to " + report["to"].get<std::string>() +
-                    " (" + fixed(report["window_s"].get<double>(), 1) + " s), sigma_h <= " +
-                    fixed(report["sigma_h_max"].get<double>(), 3) + " m, fixes at most " +
-                    fixed(report["max_interval_s"].get<double>(), 2) + " s apart\n\n";
+  std::string out =
+      (md ? "### " : "") + std::string("Availability of ") + report["target"].get<std::string>() +
+      ": " + report["from"].get<std::string>() + " to " + report["to"].get<std::string>() + " (" +
+      fixed(report["window_s"].get<double>(), 1) +
+      " s), sigma_h <= " + fixed(report["sigma_h_max"].get<double>(), 3) + " m, fixes at most " +
+      fixed(report["max_interval_s"].get<double>(), 2) + " s apart\n\n";
   out += render_table(t, format);
   if (!gaps.empty()) {
     std::vector<std::vector<std::string>> g{{"Source", "Start", "End", "Duration (s)", "Cause"}};

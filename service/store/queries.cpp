@@ -214,8 +214,8 @@ std::vector<service::fix> query_client::analysis_fixes(const std::string& target
 }
 
 service::availability_inputs query_client::availability_inputs(const std::string& target,
-                                                              std::optional<time_point> from,
-                                                              std::optional<time_point> to) {
+                                                               std::optional<time_point> from,
+                                                               std::optional<time_point> to) {
   std::vector<std::string> params{target};
   std::string fix_range, track_range, event_range;
   if (from) {
@@ -251,7 +251,9 @@ service::availability_inputs query_client::availability_inputs(const std::string
       fix_range + ")" + event_range + " ORDER BY e.station, e.t, e.id";
   return impl_->run([&](pqxx::transaction_base& tx) {
     service::availability_inputs in;
-    const auto dyn = [&] { return pqxx::prepare::make_dynamic_params(params); };
+    const auto dyn = [&] {
+      return pqxx::prepare::make_dynamic_params(params);
+    };
     for (const auto& r : tx.exec_params(fixes_sql, dyn())) {
       const auto station = r[0].as<std::string>();
       if (in.stations.empty() || in.stations.back().station != station)

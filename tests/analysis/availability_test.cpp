@@ -112,11 +112,12 @@ TEST(Availability, OptionsMoveTheGaps) {
 }
 
 // A gap (0, 6) of qualifying fixes: fixes too coarse at 1, 1.5 and 2 s, the station lost the
-// target at 3 s and tracked again at 5 s. [0, 2): precision (from the gap's start to its last coarse
-// fix), [2, 3): uncovered, before the occlusion: occlusion; [3, 5) occlusion; [5, 6) after it.
+// target at 3 s and tracked again at 5 s. [0, 2): precision (from the gap's start to its last
+// coarse fix), [2, 3): uncovered, before the occlusion: occlusion; [3, 5) occlusion; [5, 6) after
+// it.
 TEST(Availability, PrecisionBeforeAnOcclusion) {
-  const std::vector<avail_epoch> e{{at(0), 0.004, true},  {at(1), 0.02, true},
-                                   {at(1.5), 0.02, true}, {at(2), 0.02, true},
+  const std::vector<avail_epoch> e{{at(0), 0.004, true},    {at(1), 0.02, true},
+                                   {at(1.5), 0.02, true},   {at(2), 0.02, true},
                                    {at(2.5), 0.001, false}, {at(6), 0.004, true}};
   const std::vector<cause_interval> causes{{at(3), at(5), gap_cause::occlusion}};
   const auto r = service::compute_availability(e, causes, at(0), at(6), {});
@@ -219,8 +220,10 @@ TEST(Availability, FusedCauses) {
 // (80 %), B the first 2 s (90 %), the fused track nothing.
 TEST(Availability, ReportOfTwoStations) {
   service::availability_inputs in;
-  in.stations.push_back({"a", {}, {change(5.05, "tracking", "searching_target", "lost: x"),
-                                   change(8.9, "target_found", "tracking", "accept (auto)")}});
+  in.stations.push_back({"a",
+                         {},
+                         {change(5.05, "tracking", "searching_target", "lost: x"),
+                          change(8.9, "target_found", "tracking", "accept (auto)")}});
   in.stations.push_back({"b", {}, {}});
   for (int k = 0; k <= 200; ++k) {
     const double s = 0.1 * k;

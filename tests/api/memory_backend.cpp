@@ -363,8 +363,7 @@ boost::asio::awaitable<result<service::availability_inputs>> memory_backend::ava
   }
   service::availability_inputs in;
   for (auto& [station, epochs] : by_station) {
-    std::sort(epochs.begin(), epochs.end(),
-              [](const auto& a, const auto& b) { return a.t < b.t; });
+    std::sort(epochs.begin(), epochs.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
     in.stations.push_back({station, std::move(epochs), {}});
   }
   co_return in;

@@ -52,7 +52,8 @@ TEST(E2EAvailability, FusedCoversTheOcclusionOfOneStation) {
   // Until the shearer is past the shadow (u > 72 m) and face-1 tracks it again.
   const auto shearer_u = [&] {
     const auto truth = site.sim.truth();
-    for (const auto& t : truth["targets"]) return along_path(site.scene, t["northing"], t["easting"]);
+    for (const auto& t : truth["targets"])
+      return along_path(site.scene, t["northing"], t["easting"]);
     return 0.0;
   };
   const auto state_of = [&](std::size_t k) {
@@ -81,12 +82,12 @@ TEST(E2EAvailability, FusedCoversTheOcclusionOfOneStation) {
     return std::string(buf);
   };
   const auto out = site.dir / "availability.json";
-  test::child_process report({{GYRORTS_E2E_SERVE_BIN, "report", "--db", site.options.url,
-                               "--availability", "--target", site.target, "--from", iso(from_us),
-                               "--to", iso(to_us)},
-                              {},
-                              test::output::file(out),
-                              test::output::inherit()});
+  test::child_process report(
+      {{GYRORTS_E2E_SERVE_BIN, "report", "--db", site.options.url, "--availability", "--target",
+        site.target, "--from", iso(from_us), "--to", iso(to_us)},
+       {},
+       test::output::file(out),
+       test::output::inherit()});
   const auto status = report.wait(seconds(60));
   ASSERT_TRUE(status && *status == 0) << "gyrorts report --availability failed";
   const auto doc = json::parse(test::read_file(out));
