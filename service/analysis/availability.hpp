@@ -42,8 +42,8 @@ struct cause_interval {
 
 struct availability_options {
   double sigma_h_max = 0.01;  // m: a fix qualifies with sigma_h <= this
-  std::chrono::microseconds max_interval{
-      500000};  // consecutive qualifying fixes further apart: a gap
+  // Consecutive qualifying fixes further apart than this leave a gap.
+  std::chrono::microseconds max_interval{500000};
 };
 
 // A gap: from the qualifying fix (or the window's start) before it to the one (or the window's
