@@ -1,5 +1,6 @@
-// api_analysis_test.cpp: GET /api/v1/passes and /api/v1/plots/*.svg on a running server with the
-// api's in-memory backend holding a shuttling shearer's track.
+// api_analysis_test.cpp: GET /api/v1/passes, /api/v1/plots/*.svg and
+// /api/v1/targets/{id}/availability on a running server with the api's in-memory backend holding a
+// shuttling shearer's track.
 #include "service/analysis/passes.hpp"
 #include "tests/analysis/synthetic_tracks.hpp"
 #include "tests/analysis/xml_check.hpp"
@@ -89,6 +90,52 @@ TEST_F(AnalysisApi, BadQueries) {
       get("/plots/errors.svg?target=t1&from=2024-01-02T00:00:00Z&to=2024-01-01T00:00:00Z").status,
       422u);
   EXPECT_EQ(http_call(server.port(), http::verb::get, "/api/v1/plots/plan.svg").status, 401u);
+}
+
+// The track: 2998 fixes 0.5 s apart from 2023-11-14T22:13:20Z, sigma 1 mm on each axis.
+TEST_F(AnalysisApi, Availability) {
+  auto r = get("/targets/t1/availability");
+  ASSERT_EQ(r.status, 200u) << r.body;
+  auto j = r.json();
+  EXPECT_EQ(j["target"], "t1");
+  EXPECT_DOUBLE_EQ(j["window_s"].get<double>(), 1498.5);  // 2997 x 0.5 s
+  EXPECT_TRUE(j["fused"].is_null());
+  ASSERT_EQ(j["stations"].size(), 1u);
+  EXPECT_EQ(j["stations"][0]["source"], "s1");
+  EXPECT_EQ(j["stations"][0]["fixes"], 2998);
+  EXPECT_DOUBLE_EQ(j["stations"][0]["fraction"].get<double>(), 1.0);  // 0.5 s is not > 0.5 s
+
+  // 0.5 mm: no fix qualifies; all of the window one gap, explained by the coarse fixes.
+  j = get("/targets/t1/availability?sigma_h=0.0005").json();
+  EXPECT_DOUBLE_EQ(j["stations"][0]["fraction"].get<double>(), 0.0);
+  EXPECT_EQ(j["stations"][0]["longest_gap"]["cause"], "precision");
+  EXPECT_DOUBLE_EQ(j["stations"][0]["longest_gap"]["duration_s"].get<double>(), 1498.5);
+  // 0.4 s: every spacing is a gap.
+  j = get("/targets/t1/availability?max_interval=0.4").json();
+  EXPECT_EQ(j["stations"][0]["gap_count"], 2997);
+  EXPECT_DOUBLE_EQ(j["stations"][0]["fraction"].get<double>(), 0.0);
+  // 100 s to 200 s after the first fix: 201 fixes, all of it available.
+  j = get("/targets/t1/availability?from=2023-11-14T22:15:00Z&to=2023-11-14T22:16:40Z").json();
+  EXPECT_DOUBLE_EQ(j["window_s"].get<double>(), 100.0);
+  EXPECT_EQ(j["stations"][0]["fixes"], 201);
+  EXPECT_DOUBLE_EQ(j["stations"][0]["fraction"].get<double>(), 1.0);
+  // No fix in the range: no stations.
+  j = get("/targets/t1/availability?from=2030-01-01T00:00:00Z&to=2030-01-01T01:00:00Z").json();
+  EXPECT_EQ(j["stations"].size(), 0u);
+  EXPECT_DOUBLE_EQ(j["window_s"].get<double>(), 3600.0);
+
+  // Bad parameters: 400 naming them; an unknown target 404.
+  for (const char* bad : {"sigma_h=0", "sigma_h=x", "max_interval=-1", "max_interval=100000",
+                          "from=yesterday", "to=2024-13-01T00:00:00Z",
+                          "from=2024-01-02T00:00:00Z&to=2024-01-01T00:00:00Z"}) {
+    SCOPED_TRACE(bad);
+    const auto b = get(std::string("/targets/t1/availability?") + bad);
+    ASSERT_EQ(b.status, 400u) << b.body;
+    const std::string name = std::string(bad).substr(0, std::string(bad).find('='));
+    EXPECT_NE(b.json()["error"]["message"].get<std::string>().find(name), std::string::npos)
+        << b.body;
+  }
+  EXPECT_EQ(get("/targets/t9/availability").status, 404u);
 }
 
 }  // namespace
