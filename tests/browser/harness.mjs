@@ -2,7 +2,7 @@
 // test, waits for their start lines, and stops them (and only them) however the test ends.
 
 import {spawn} from 'node:child_process';
-import {mkdtempSync, rmSync, writeFileSync} from 'node:fs';
+import {mkdtempSync, readFileSync, rmSync, writeFileSync} from 'node:fs';
 import {join} from 'node:path';
 
 const children = new Set();
@@ -113,20 +113,42 @@ export function start(name, file, args, {cwd, env, ready, timeoutMs, logDir}) {
   return {child, line, stderr: () => err};
 }
 
-// Starts the simulator with `scene` and the service with `config`, both on port 0.
-export async function startSystem(
-    {gyrorts, sim, scene, config, dashboardDir, outDir, timeoutMs = 60000}) {
+// Starts the simulator with `scene` and the service with `config`, both on port 0. `stations`:
+// the config's station ids, each connected to the scene's station of the same id (a scene of one
+// station: to its only port). `editScene(scene)`, when given, changes a copy of the scene first.
+export async function startSystem({
+  gyrorts,
+  sim,
+  scene,
+  config,
+  dashboardDir,
+  outDir,
+  stations = ['rts-1'],
+  editScene,
+  timeoutMs = 60000
+}) {
   const work = mkdtempSync(join(outDir, 'run-'));
-  const s = start(
-      'gyrorts-sim', sim, ['--scene', scene, '--listen', '127.0.0.1:0', '--control', '127.0.0.1:0'],
-      {
+  let sceneFile = scene;
+  if (editScene) {
+    const copy = JSON.parse(readFileSync(scene, 'utf8'));
+    editScene(copy);
+    sceneFile = join(work, 'scene.json');
+    writeFileSync(sceneFile, JSON.stringify(copy, null, 1));
+  }
+  const listen = stations.flatMap(() => ['--listen', '127.0.0.1:0']);
+  const s =
+      start('gyrorts-sim', sim, ['--scene', sceneFile, ...listen, '--control', '127.0.0.1:0'], {
         cwd: work,
         ready: /^\s*(\{.*"geocom_port".*\})\s*$/,
         timeoutMs,
         logDir: work,
       });
   const ports = JSON.parse((await s.line)[1]);
-  const station = 'rts-1';
+  const instruments = stations.flatMap((id) => {
+    const port = ports.geocom_ports?.[id] ?? (stations.length === 1 ? ports.geocom_port : null);
+    if (!port) throw new Error(`the simulator has no station ${id}: ${JSON.stringify(ports)}`);
+    return ['--instrument', `${id}=127.0.0.1:${port}`];
+  });
   const g = start(
       'gyrorts', gyrorts,
       [
@@ -135,8 +157,7 @@ export async function startSystem(
         config,
         '--listen',
         '127.0.0.1:0',
-        '--instrument',
-        `${station}=127.0.0.1:${ports.geocom_port}`,
+        ...instruments,
         // This run's own journal: the shipped config's is beside it, shared by every run.
         '--journal',
         join(work, 'journal'),
@@ -153,6 +174,7 @@ export async function startSystem(
     work,
     base: `http://127.0.0.1:${port}`,
     simControl: `http://127.0.0.1:${ports.control_port}`,
+    geocomPorts: ports.geocom_ports,
     service: g,
     simulator: s,
     cleanup: () => rmSync(work, {recursive: true, force: true}),

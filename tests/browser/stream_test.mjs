@@ -1,6 +1,7 @@
 // stream_test.mjs: the dashboard's StationStream (api/dashboard/js/stream.js) against a scripted
 // fake WebSocket: where each connection replays from, the fallback after a failed replay,
-// duplicates, reconnection with backoff after the newest seq, and a service that started afresh.
+// duplicates, reconnection with backoff after the newest seq, a service that started afresh, and
+// the fused tracks' frames passed on apart from the fixes.
 
 import assert from 'node:assert/strict';
 import {join, resolve} from 'node:path';
@@ -32,6 +33,9 @@ globalThis.WebSocket = class {
   fix(seq, target = 'T1') {
     this.onmessage?.({data: JSON.stringify({type: 'fix', station: 'S1', target, seq})});
   }
+  target(seq) {
+    this.onmessage?.({data: JSON.stringify({type: 'target', target: 'T1', seq, stations: ['S1']})});
+  }
   drop(code, reason = '') { this.onclose?.({code, reason}); }
 };
 const {StationStream} =
@@ -42,9 +46,10 @@ const tick = (ms) => new Promise((r) => setTimeout(r, ms));
 
 function make(options = {}) {
   sockets.length = 0;
-  const seen = {fixes: [], statuses: [], rewinds: 0};
+  const seen = {fixes: [], targets: [], statuses: [], rewinds: 0};
   const stream = new StationStream('S1', {
     onFix: (f) => seen.fixes.push(f.seq),
+    onTarget: (m) => seen.targets.push(m.seq),
     onStatus: (s) => seen.statuses.push(s),
     onRewind: () => ++seen.rewinds,
     ...options,
@@ -140,6 +145,20 @@ test('thirty old seqs in a row: the service started afresh', () => {
   assert.equal(seen.rewinds, 1);
   sockets[0].fix(31);
   assert.deepEqual(seen.fixes, [5000, 31]);
+  stream.stop();
+});
+
+test('fused-track frames go to onTarget and leave the fixes\' seq alone', () => {
+  const {stream, seen} = make({startSince: 0});
+  stream.start();
+  sockets[0].open();
+  sockets[0].fix(7);
+  sockets[0].target(3);
+  sockets[0].target(900);
+  sockets[0].fix(8);
+  assert.deepEqual(seen.fixes, [7, 8]);
+  assert.deepEqual(seen.targets, [3, 900]);
+  assert.equal(stream.lastSeq, 8);
   stream.stop();
 });
 

@@ -5,7 +5,7 @@ import * as api from './api.js';
 import {humanState} from './commands.js';
 import {duration} from './format.js';
 import {Model} from './model.js';
-import {EventLog, StationCard} from './panels.js';
+import {EventLog, StationCard, TargetCard} from './panels.js';
 import {PlanView} from './plan.js';
 import * as session from './session.js';
 import {StationStream} from './stream.js';
@@ -17,6 +17,7 @@ const plan = new PlanView(document.getElementById('plan'), model, opts);
 const events = new EventLog(document.getElementById('events'));
 const REWIND_MARGIN = 100;
 const cards = new Map();
+const targetCards = new Map();
 const streams = new Map();
 let role = 'anonymous';
 const $ = (sel) => document.querySelector(sel);
@@ -113,6 +114,8 @@ function startStation(view) {
     startSince: since,
     fallbackSince: fallback,
     onFix: (fix, live) => model.addFix(fix, Date.now(), live),
+    // Every station's stream brings each fused-track frame: the model keeps the first.
+    onTarget: (msg) => model.addTargetFix(msg),
     onState: (msg) => {
       model.addStateMessage(msg);
       refreshStation(msg.station);
@@ -252,6 +255,17 @@ function savePositions() {
 }
 
 // --- drawing ---------------------------------------------------------------------------------
+// A target's card, made when its first fused update or its availability comes.
+function targetCard(id) {
+  let card = targetCards.get(id);
+  if (!card) {
+    card = new TargetCard(id);
+    targetCards.set(id, card);
+    $('#targets').appendChild(card.node);
+  }
+  return card;
+}
+
 function renderHeader() {
   const phases = [...model.stations.values()].map((s) => s.stream.phase);
   const live = phases.filter((p) => p === 'live').length;
@@ -275,6 +289,8 @@ function frame() {
   }
   for (const id of model.dirty.stations)
     cards.get(id)?.update(model.station(id), model, role, targets, now);
+  for (const id of model.dirty.targets) targetCard(id).update(model, now);
+  model.dirty.targets.clear();
   if (model.dirty.stations.size) model.dirty.header = true;
   model.dirty.stations.clear();
   if (model.dirty.events) {
@@ -322,6 +338,7 @@ window.addEventListener('pagehide', savePositions);
 setInterval(savePositions, 1000);
 setInterval(() => {
   for (const id of model.stations.keys()) model.markStation(id);  // rate staleness, countdowns
+  for (const id of targetCards.keys()) model.dirty.targets.add(id);
 }, 1000);
 setInterval(pollHealth, 5000);
 setInterval(pollMetrics, 5000);

@@ -1,5 +1,6 @@
-// model.js: what the page knows (stations, control points, targets, trails, events) and what
-// changed since the last frame; the stream and REST callbacks write here, the renderer reads.
+// model.js: what the page knows (stations, control points, targets, trails, fused tracks,
+// availability, events) and what changed since the last frame; the stream and REST callbacks
+// write here, the renderer reads.
 
 const RATE_WINDOW_MS = 10000;  // fix rate over the last 10 s of measurement epochs
 const STALE_MS = 3000;         // no fix for this long: the rate shows 0
@@ -9,6 +10,14 @@ const LATENCY_SAMPLES = 40;
 export const PALETTE = ['#38bdf8', '#f59e0b', '#a78bfa', '#34d399', '#f472b6', '#facc15'];
 
 export function trailKey(station, target) { return `${station}/${target}`; }
+
+// Whether a fused-track frame is one the page has not taken in yet: every station's stream brings
+// the same frame once. Newer seq, or a later epoch (the seq starts at 1 again when the service
+// restarts).
+export function isNewTargetFix(last, msg) {
+  if (!last) return true;
+  return msg.seq > last.seq || Date.parse(msg.t) > last.t;
+}
 
 function median(values) {
   if (!values.length) return NaN;
@@ -25,10 +34,19 @@ export class Model {
     this.controlPoints = [];
     this.targets = new Map();
     this.trails = new Map();
+    this.fused = new Map();         // target id -> {target, points, last}: the fused tracks
+    this.availability = new Map();  // target id -> figures, once the service gives them
     this.events = [];
     this.health = null;
     this.publishLatency = NaN;  // s, from the service's histogram
-    this.dirty = {plan: true, stations: new Set(), events: true, header: true, layout: true};
+    this.dirty = {
+      plan: true,
+      stations: new Set(),
+      targets: new Set(),
+      events: true,
+      header: true,
+      layout: true
+    };
   }
 
   station(id) {
@@ -117,6 +135,42 @@ export class Model {
     this.trimTrail(trail);
     this.markStation(s.id);
     this.dirty.plan = true;
+  }
+
+  // A fused-track frame ({"type": "target", ...}, docs/api.md "Fused tracks") from any station's
+  // stream; answers false for one already taken in (it comes once per open stream).
+  addTargetFix(msg) {
+    if (typeof msg.target !== 'string' || !Number.isSafeInteger(msg.seq)) return false;
+    const t = Date.parse(msg.t);
+    if (!Number.isFinite(t)) return false;
+    let track = this.fused.get(msg.target);
+    if (!track) {
+      track = {target: msg.target, points: [], last: null, lastT: 0};
+      this.fused.set(msg.target, track);
+    }
+    const newest = track.last ? {seq: track.last.seq, t: track.lastT} : null;
+    if (!isNewTargetFix(newest, msg)) return false;
+    track.last = msg;
+    track.lastT = t;
+    track.points.push({
+      seq: msg.seq,
+      t,
+      n: msg.northing,
+      e: msg.easting,
+      sn: msg.sigma?.northing ?? 0,
+      se: msg.sigma?.easting ?? 0,
+    });
+    this.trimTrail(track);
+    this.dirty.targets.add(msg.target);
+    this.dirty.plan = true;
+    return true;
+  }
+
+  // The availability figures of a target: {fused: {fraction, longest_gap_s}, stations: {id:
+  // {fraction, longest_gap_s}}} (fraction 0..1 of the time with a fix of horizontal σ ≤ 1 cm).
+  setAvailability(target, figures) {
+    this.availability.set(target, figures);
+    this.dirty.targets.add(target);
   }
 
   trimTrail(trail) {

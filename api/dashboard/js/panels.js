@@ -1,5 +1,5 @@
 // panels.js: the station cards (state, set-up quality, last fix, rate, latency, stream status,
-// command buttons) and the event log.
+// command buttons), the target cards (fused track, availability) and the event log.
 
 import * as api from './api.js';
 import {
@@ -304,6 +304,92 @@ export class StationCard {
     this.notice.textContent = text;
     this.notice.className = `notice ${kind}`;
     this.notice.dataset.kind = kind;
+  }
+}
+
+// One card per target with a fused track or availability figures: the fused track's last update
+// (the stations it holds, σh) and the availability, hidden until the service gives it.
+export class TargetCard {
+  constructor(id) {
+    this.id = id;
+    this.node = el('section', {class: 'card target-card', 'data-target': id});
+    const head = el('header', {class: 'card-head'});
+    head.appendChild(el('span', {class: 'swatch fused'}));
+    head.appendChild(el('h2', {}, id));
+    this.badge = el('span', {class: 'mode-badge', 'data-role': 'fused-state'}, 'no fused track');
+    head.appendChild(this.badge);
+    this.node.appendChild(head);
+
+    this.fusedBlock = el('div', {class: 'block', 'data-role': 'fused', hidden: true});
+    this.fusedBlock.appendChild(el('h3', {}, 'Fused track'));
+    const dl = el('dl', {class: 'kv'});
+    this.f = {
+      stations: row(dl, 'stations', 'fused-stations'),
+      update: row(dl, 'update', 'fused-update'),
+      time: row(dl, 'epoch (UTC)', 'fused-time'),
+      position: row(dl, 'N / E', 'fused-position'),
+      height: row(dl, 'height', 'fused-height'),
+      sigmaH: row(dl, 'σ horizontal', 'fused-sigma-h'),
+      sigma: row(dl, 'σ N / E / H', 'fused-sigma'),
+      speed: row(dl, 'speed', 'fused-speed'),
+    };
+    this.fusedBlock.appendChild(dl);
+    this.node.appendChild(this.fusedBlock);
+
+    this.availability = el('div', {class: 'block', 'data-role': 'availability', hidden: true});
+    this.availability.appendChild(el('h3', {}, 'Availability'));
+    this.availabilityRows = el('dl', {class: 'kv'});
+    this.availability.appendChild(this.availabilityRows);
+    this.availability.appendChild(el('p', {class: 'hint'}, 'time with a fix of σh ≤ 1 cm'));
+    this.node.appendChild(this.availability);
+  }
+
+  update(model, now = Date.now()) {
+    const track = model.fused.get(this.id);
+    const fx = track?.last;
+    this.fusedBlock.hidden = !fx;
+    if (fx) {
+      const stations = fx.stations ?? [];
+      const age = now - track.lastT;
+      const stale = age > 3000;
+      this.badge.textContent = stale ?
+          `fused · no update for ${duration(age)}` :
+          `fused · ${stations.length} station${stations.length === 1 ? '' : 's'}`;
+      this.badge.className = `mode-badge${stale || stations.length < 2 ? ' manual' : ''}`;
+      this.f.stations.textContent = stations.join(', ') || '—';
+      this.f.stations.dataset.stations = stations.join(',');
+      this.f.update.textContent = `#${fx.seq} by ${fx.updated_by ?? '—'}`;
+      this.f.time.textContent = clock(fx.t);
+      this.f.position.textContent = `${coord(fx.northing)}  ${coord(fx.easting)}`;
+      this.f.height.textContent = `${coord(fx.height)} m`;
+      this.f.sigmaH.textContent = `${mm(fx.sigma?.horizontal)} mm`;
+      this.f.sigmaH.className = fx.sigma?.horizontal > 0.01 ? 'warn' : '';
+      this.f.sigma.textContent = fx.sigma ?
+          `${mm(fx.sigma.northing)} / ${mm(fx.sigma.easting)} / ${mm(fx.sigma.height)} mm` :
+          '—';
+      const v = fx.velocity;
+      this.f.speed.textContent = v ? `${mm(Math.hypot(v.northing, v.easting))} mm/s` : '—';
+    }
+    this.updateAvailability(model.availability.get(this.id));
+  }
+
+  // figures: {fused: {fraction, longest_gap_s}, stations: {id: {fraction, longest_gap_s}}}.
+  updateAvailability(figures) {
+    this.availability.hidden = !figures;
+    if (!figures) return;
+    const rows = [];
+    const add = (name, key, a) => {
+      if (!a) return;
+      rows.push(el('dt', {}, name));
+      const text = `${Number.isFinite(a.fraction) ? fixed(a.fraction * 100, 2) : '—'} %${
+          Number.isFinite(a.longest_gap_s) ? ` · longest gap ${fixed(a.longest_gap_s, 1)} s` : ''}`;
+      const dd = el('dd', {'data-field': `availability-${key}`}, text);
+      if (Number.isFinite(a.fraction)) dd.dataset.fraction = String(a.fraction);
+      rows.push(dd);
+    };
+    add('fused', 'fused', figures.fused);
+    for (const [id, a] of Object.entries(figures.stations ?? {})) add(id, id, a);
+    this.availabilityRows.replaceChildren(...rows);
   }
 }
 

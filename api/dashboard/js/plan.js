@@ -1,8 +1,9 @@
 // plan.js: the plan view of the face in grid coordinates (SVG, northing up, easting right):
-// grid, target corridors, control points, stations, trails, error ellipses, markers, north
-// arrow, scale bar. World coordinates are turned into pixels here, in double precision.
+// grid, target corridors, control points, stations, lines of sight, trails, fused tracks, error
+// ellipses, markers, north arrow, scale bar. World coordinates are turned into pixels here, in
+// double precision.
 
-import {coord, length, niceCeil, niceFloor, svg} from './format.js';
+import {coord, length, mm, niceCeil, niceFloor, svg} from './format.js';
 
 const MIN_SPAN_M = 20;
 const ELLIPSE_PX = 16;      // the largest sigma of the latest fixes is drawn about this big
@@ -67,6 +68,10 @@ export class PlanView {
       if (s.setup) add(s.setup.easting, s.setup.northing);
     for (const trail of this.model.trails.values()) {
       const p = trail.points[trail.points.length - 1];
+      if (p) add(p.e, p.n);
+    }
+    for (const track of this.model.fused.values()) {
+      const p = track.points[track.points.length - 1];
       if (p) add(p.e, p.n);
     }
     return Number.isFinite(b[0]) ? b : null;
@@ -152,7 +157,7 @@ export class PlanView {
   chooseExaggeration() {
     if (this.fixedExaggeration) return this.fixedExaggeration;
     let sigma = 0;
-    for (const trail of this.model.trails.values()) {
+    for (const trail of [...this.model.trails.values(), ...this.model.fused.values()]) {
       const p = trail.points[trail.points.length - 1];
       if (p) sigma = Math.max(sigma, p.sn, p.se);
     }
@@ -170,6 +175,7 @@ export class PlanView {
     this.renderGrid();
     this.renderStatics();
     this.renderTrails(k);
+    this.renderFused(k);
     this.renderOverlay(k);
   }
 
@@ -233,8 +239,8 @@ export class PlanView {
         }
         const off = t.corridor?.offset;
         const moved = off ? `, moved ${Math.hypot(off.northing, off.easting).toFixed(2)} m` : '';
-        node.appendChild(svg(
-            'title', {}, `search corridor of ${t.id} (half width ${r.half_width} m${moved})`));
+        node.appendChild(
+            svg('title', {}, `search corridor of ${t.id} (half width ${r.half_width} m${moved})`));
         // Where the corridor is drawn, in grid coordinates (read by the browser test).
         node.dataset.target = t.id;
         node.dataset.fromNorthing = String(r.from_northing);
@@ -266,16 +272,26 @@ export class PlanView {
     for (const s of this.model.stations.values()) {
       if (!s.setup) continue;
       const x = this.x(s.setup.easting), y = this.y(s.setup.northing);
+      // The line of sight to the station's own latest fix, in its colour; dotted once it lost the
+      // target (to where it saw it last).
       const fix = s.lastFix;
       if (fix && (s.state === 'tracking' || s.state === 'target_lost')) {
-        sight.appendChild(svg('line', {
+        const lost = s.state !== 'tracking';
+        const line = svg('line', {
           x1: x,
           y1: y,
           x2: this.x(fix.easting),
           y2: this.y(fix.northing),
-          class: `sight ${s.state === 'tracking' ? '' : 'lost'}`,
+          class: lost ? 'sight lost' : 'sight',
           stroke: s.color,
-        }));
+          'data-station': s.id,
+          'data-state': s.state,
+        });
+        line.appendChild(
+            svg('title', {},
+                `${s.id} ${lost ? 'lost' : 'tracks'} ${fix.target}${
+                    lost ? ` (last seen #${fix.seq})` : ''}`));
+        sight.appendChild(line);
       }
       const g = svg('g', {class: 'station', 'data-station': s.id});
       g.appendChild(
@@ -297,22 +313,16 @@ export class PlanView {
     trails.replaceChildren();
     ellipses.replaceChildren();
     markers.replaceChildren();
+    // A target with a fused track is named at the fused marker only.
+    const fused = new Set();
+    for (const track of this.model.fused.values())
+      if (track.points.length) fused.add(track.target);
     for (const trail of this.model.trails.values()) {
       const pts = trail.points;
       if (!pts.length) continue;
       const color = this.model.station(trail.station).color;
-      let d = '';
-      let lastX = NaN, lastY = NaN;
-      for (const p of pts) {
-        const x = this.x(p.e), y = this.y(p.n);
-        // Points closer than half a pixel to the previous one add nothing to the line.
-        if (d && Math.abs(x - lastX) < 0.5 && Math.abs(y - lastY) < 0.5) continue;
-        d += `${d ? 'L' : 'M'}${x.toFixed(1)},${y.toFixed(1)}`;
-        lastX = x;
-        lastY = y;
-      }
       trails.appendChild(svg('path', {
-        d,
+        d: this.pathOf(pts),
         class: 'trail',
         stroke: color,
         'data-key': trail.key,
@@ -322,30 +332,12 @@ export class PlanView {
       }));
       if (this.showEllipses) {
         const every = Math.max(1, Math.ceil(pts.length / TRAIL_ELLIPSES));
-        for (let i = pts.length - 1 - every; i >= 0; i -= every) {
-          const p = pts[i];
-          ellipses.appendChild(svg('ellipse', {
-            cx: this.x(p.e),
-            cy: this.y(p.n),
-            rx: Math.max(0.5, p.se * k * this.view.scale),
-            ry: Math.max(0.5, p.sn * k * this.view.scale),
-            class: 'ellipse faint',
-            stroke: color,
-          }));
-        }
+        for (let i = pts.length - 1 - every; i >= 0; i -= every)
+          ellipses.appendChild(this.ellipseOf(pts[i], k, 'ellipse faint', color));
       }
       const p = pts[pts.length - 1];
       const x = this.x(p.e), y = this.y(p.n);
-      if (this.showEllipses) {
-        ellipses.appendChild(svg('ellipse', {
-          cx: x,
-          cy: y,
-          rx: Math.max(0.5, p.se * k * this.view.scale),
-          ry: Math.max(0.5, p.sn * k * this.view.scale),
-          class: 'ellipse',
-          stroke: color,
-        }));
-      }
+      if (this.showEllipses) ellipses.appendChild(this.ellipseOf(p, k, 'ellipse', color));
       const marker = svg('g', {
         class: `target-marker${p.q ? ' flagged' : ''}`,
         'data-target': trail.target,
@@ -360,9 +352,85 @@ export class PlanView {
               `${trail.target} (${trail.station}) #${p.seq}: N ${coord(p.n)} E ${coord(p.e)}${
                   p.q ? ` [${p.q}]` : ''}`));
       markers.appendChild(marker);
-      markers.appendChild(
-          svg('text', {x: x + 9, y: y - 8, class: 'label target-label'}, trail.target));
+      if (!fused.has(trail.target)) {
+        markers.appendChild(
+            svg('text', {x: x + 9, y: y - 8, class: 'label target-label'}, trail.target));
+      }
     }
+  }
+
+  // Each target's fused track (several stations on one target): its own trail, ellipses and a
+  // diamond marker, drawn over the stations' trails.
+  renderFused(k) {
+    const {trails, ellipses, markers} = this.layers;
+    for (const track of this.model.fused.values()) {
+      const pts = track.points;
+      if (!pts.length) continue;
+      trails.appendChild(svg('path', {
+        d: this.pathOf(pts),
+        class: 'fused-trail',
+        'data-target': track.target,
+        'data-points': pts.length,
+        'data-first-seq': pts[0].seq,
+        'data-last-seq': pts[pts.length - 1].seq,
+      }));
+      const p = pts[pts.length - 1];
+      const x = this.x(p.e), y = this.y(p.n);
+      if (this.showEllipses) {
+        const every = Math.max(1, Math.ceil(pts.length / TRAIL_ELLIPSES));
+        for (let i = pts.length - 1 - every; i >= 0; i -= every)
+          ellipses.appendChild(this.ellipseOf(pts[i], k, 'ellipse fused faint'));
+        ellipses.appendChild(this.ellipseOf(p, k, 'ellipse fused'));
+      }
+      const last = track.last;
+      const stations = last.stations ?? [];
+      const marker = svg('g', {
+        class: 'fused-marker',
+        'data-target': track.target,
+        'data-seq': p.seq,
+        'data-t': last.t,
+        'data-northing': p.n,
+        'data-easting': p.e,
+        'data-sigma-h': last.sigma?.horizontal ?? '',
+        'data-stations': stations.join(','),
+      });
+      marker.appendChild(
+          svg('path', {d: `M${x},${y - 7}L${x + 7},${y}L${x},${y + 7}L${x - 7},${y}Z`}));
+      const sh = last.sigma?.horizontal;
+      marker.appendChild(
+          svg('title', {},
+              `${track.target} fused from ${stations.join(', ') || 'no station'} #${p.seq}: N ${
+                  coord(p.n)} E ${coord(p.e)}${Number.isFinite(sh) ? ` σh ${mm(sh)} mm` : ''}`));
+      markers.appendChild(marker);
+      markers.appendChild(
+          svg('text', {x: x + 10, y: y - 9, class: 'label target-label'}, track.target));
+    }
+  }
+
+  // The SVG path of a trail; points closer than half a pixel to the previous one add nothing.
+  pathOf(pts) {
+    let d = '';
+    let lastX = NaN, lastY = NaN;
+    for (const p of pts) {
+      const x = this.x(p.e), y = this.y(p.n);
+      if (d && Math.abs(x - lastX) < 0.5 && Math.abs(y - lastY) < 0.5) continue;
+      d += `${d ? 'L' : 'M'}${x.toFixed(1)},${y.toFixed(1)}`;
+      lastX = x;
+      lastY = y;
+    }
+    return d;
+  }
+
+  ellipseOf(p, k, cls, stroke) {
+    const attrs = {
+      cx: this.x(p.e),
+      cy: this.y(p.n),
+      rx: Math.max(0.5, p.se * k * this.view.scale),
+      ry: Math.max(0.5, p.sn * k * this.view.scale),
+      class: cls,
+    };
+    if (stroke) attrs.stroke = stroke;
+    return svg('ellipse', attrs);
   }
 
   renderOverlay(k) {

@@ -9,19 +9,24 @@ const REPLAY_FAILED = 1011;  // the server could not replay (e.g. the database i
 const REWIND_AFTER = 30;     // this many old seqs in a row: the numbering started again
 
 // Callbacks: onFix(fix, live) (live: false for what looks like the replay burst), onState(message),
+// onTarget(message) for a fused track's update (every station's stream brings it: the caller drops
+// the copies),
 // onStatus({phase, detail, retryAt}), onRewind() when the service's sequence numbers went back (it
 // started afresh without a database). `startSince` is where the first connection replays from
 // (the fixes with a greater seq; null: live only);
 // later ones resume after the newest seq taken in. Duplicates (seq not above the newest) are
 // dropped here.
 export class StationStream {
-  constructor(station, {startSince = null, fallbackSince = null, onFix, onState, onStatus, onRewind}) {
+  constructor(
+      station,
+      {startSince = null, fallbackSince = null, onFix, onState, onTarget, onStatus, onRewind}) {
     this.station = station;
     this.lastSeq = 0;
     this.nextSince = startSince;
     this.fallbackSince = fallbackSince;
     this.onFix = onFix;
     this.onState = onState;
+    this.onTarget = onTarget;
     this.onStatus = onStatus;
     this.onRewind = onRewind;
     this.note = '';  // kept in the live status: what the replay could not bring back
@@ -118,6 +123,8 @@ export class StationStream {
         this.onFix?.(msg, live);
       } else if (msg.type === 'state') {
         this.onState?.(msg);
+      } else if (msg.type === 'target') {
+        this.onTarget?.(msg);
       }
     };
     ws.onclose = (ev) => {

@@ -1,0 +1,240 @@
+// face_test.mjs: the dashboard on the whole face in headless Debian Chromium (playwright-core):
+// two stations on one shearer (config/scenes/face-300m-two-stations.json), their glyphs, lines
+// of sight and trails, and the fused track against the simulator's truth.
+// Usage: node face_test.mjs --gyrorts BIN --sim BIN --source DIR --out DIR
+
+import {mkdirSync, mkdtempSync, rmSync, statSync} from 'node:fs';
+import {join, resolve} from 'node:path';
+import {parseArgs} from 'node:util';
+
+import {call, startSystem, stopAll, until} from './harness.mjs';
+
+const {values: args} = parseArgs({
+  options: {
+    gyrorts: {type: 'string', default: process.env.GYRORTS_BIN},
+    sim: {type: 'string', default: process.env.GYRORTS_SIM_BIN},
+    source: {type: 'string', default: resolve(import.meta.dirname, '../..')},
+    out: {type: 'string', default: process.env.GYRORTS_BROWSER_OUT ?? process.cwd()},
+    chromium: {type: 'string', default: process.env.GYRORTS_CHROMIUM ?? '/usr/bin/chromium'},
+  },
+});
+if (!args.gyrorts || !args.sim) {
+  console.error('usage: node face_test.mjs --gyrorts BIN --sim BIN [--source DIR] [--out DIR]');
+  process.exit(2);
+}
+
+let chromium;
+try {
+  ({chromium} = await import('playwright-core'));
+} catch {
+  console.error(
+      'playwright-core is not installed: run scripts/bootstrap (npm ci in tests/browser)');
+  process.exit(1);
+}
+
+const TOKEN = 'demo-operator';
+const STATIONS = ['face-1', 'face-2'];  // config/face-300m-two-stations.json's station ids
+const TARGET = 'shearer-1';
+const TOLERANCE_M = 0.03;  // fused marker against the truth, horizontally
+const LIMIT_MS = 150000;
+const started = Date.now();
+const results = [];
+const overall = setTimeout(() => {
+  console.error(`face_test: overall time limit (${LIMIT_MS / 1000} s) reached`);
+  stopAll(1000).finally(() => process.exit(1));
+}, LIMIT_MS);
+
+function check(name, ok, detail = '') {
+  results.push({name, ok});
+  console.log(`${ok ? 'ok' : 'FAIL'} - ${name}${detail ? `: ${detail}` : ''}`);
+  if (!ok) throw new Error(`check failed: ${name}${detail ? ` (${detail})` : ''}`);
+}
+const seconds = () => `${((Date.now() - started) / 1000).toFixed(1)} s`;
+
+// What the plan draws, read from its data attributes.
+const drawn = (page) => page.evaluate(() => {
+  const q = (sel) => [...document.querySelectorAll(sel)];
+  return {
+    glyphs: q('#plan g.station').map((g) => g.dataset.station),
+    sights:
+        q('#plan line.sight').map((l) => ({station: l.dataset.station, state: l.dataset.state})),
+    trails: Object.fromEntries(q('#plan path.trail').map((p) => [p.dataset.key, {
+                                                           points: Number(p.dataset.points),
+                                                           last: Number(p.dataset.lastSeq),
+                                                         }])),
+    fused: q('#plan path.fused-trail').map((p) => ({
+                                             target: p.dataset.target,
+                                             points: Number(p.dataset.points),
+                                             first: Number(p.dataset.firstSeq),
+                                             last: Number(p.dataset.lastSeq),
+                                           })),
+    markers:
+        q('#plan g.fused-marker').map((m) => ({
+                                        target: m.dataset.target,
+                                        seq: Number(m.dataset.seq),
+                                        t: m.dataset.t,
+                                        n: Number(m.dataset.northing),
+                                        e: Number(m.dataset.easting),
+                                        stations: m.dataset.stations.split(',').filter(Boolean),
+                                      })),
+  };
+});
+
+mkdirSync(args.out, {recursive: true});
+const profile = mkdtempSync(join(args.out, 'chromium-profile-'));
+let system;
+let context;
+let status = 0;
+try {
+  system = await startSystem({
+    gyrorts: args.gyrorts,
+    sim: args.sim,
+    scene: join(args.source, 'config/scenes/face-300m-two-stations.json'),
+    config: join(args.source, 'config/face-300m-two-stations.json'),
+    dashboardDir: join(args.source, 'api/dashboard'),
+    outDir: args.out,
+    stations: STATIONS,
+    editScene: (scene) => {
+      // The north seek (300 s) and the levelling (60 s) in well under a second each.
+      scene.time_scale = 1000;
+      // The shearer starts mid-face (u = 140 m, heading for the headgate), where both stations
+      // find it at once: from its start at u = 40 m the tailgate station's search keeps finding
+      // the headgate's control point CP-H1 behind it for a minute or two. Neither station's legs
+      // hide it before u = 168.7 m, some two minutes later.
+      scene.targets[0].path.start_m = 140;
+    },
+  });
+  console.log(`service at ${system.base}, simulator control at ${system.simControl}`);
+  const ids =
+      (await call(system.base, 'GET', '/api/v1/stations', TOKEN)).body.stations.map((s) => s.id);
+  check('the service runs both stations', STATIONS.every((id) => ids.includes(id)), ids.join(' '));
+
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: args.chromium,
+    headless: true,
+    args: [
+      '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'
+    ],
+    viewport: {width: 1500, height: 900},
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const pageErrors = [];
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  await page.goto(`${system.base}/?access_token=${TOKEN}`);
+  await page.waitForSelector('body[data-ready="true"]', {timeout: 30000});
+
+  // 1. Both stations tracking (REST), then drawn: a glyph and a line of sight each.
+  await until('both stations tracking', async () => {
+    const states = await Promise.all(STATIONS.map(
+        async (id) => (await call(system.base, 'GET', `/api/v1/stations/${id}`, TOKEN)).body));
+    return states.every((s) => s.state === 'tracking' && s.target === TARGET);
+  }, {timeoutMs: 90000, everyMs: 250});
+  console.log(`both stations tracking after ${seconds()}`);
+  const both = await until('two glyphs and two lines of sight on the page', async () => {
+    const d = await drawn(page);
+    const tracking = d.sights.filter((l) => l.state === 'tracking').map((l) => l.station);
+    return STATIONS.every((id) => d.glyphs.includes(id) && tracking.includes(id)) ? d : null;
+  }, {timeoutMs: 15000});
+  check('two station glyphs', both.glyphs.length === 2, both.glyphs.join(' '));
+  check(
+      'a line of sight per tracking station', both.sights.length === 2,
+      both.sights.map((l) => `${l.station}:${l.state}`).join(' '));
+
+  // 2. Each station's trail grows.
+  const keys = STATIONS.map((id) => `${id}/${TARGET}`);
+  const before = await until('both stations\' trails', async () => {
+    const d = await drawn(page);
+    return keys.every((k) => d.trails[k]?.points > 0) ? d : null;
+  });
+  const grown = await until('both trails growing', async () => {
+    const d = await drawn(page);
+    return keys.every((k) => d.trails[k].last > before.trails[k].last + 5) ? d : null;
+  }, {timeoutMs: 20000});
+  for (const k of keys) {
+    check(
+        `the trail of ${k} grows`, grown.trails[k].points > before.trails[k].points,
+        `${before.trails[k].points} -> ${grown.trails[k].points} points`);
+  }
+
+  // 3. The fused track: a trail of its own and a marker holding both stations.
+  const fused = await until('a fused marker holding both stations', async () => {
+    const d = await drawn(page);
+    const m = d.markers.find((x) => x.target === TARGET);
+    return m && STATIONS.every((id) => m.stations.includes(id)) ? d : null;
+  }, {timeoutMs: 20000});
+  const track = fused.fused.find((f) => f.target === TARGET);
+  check('the fused trail is drawn', track?.points > 1, `${track?.points} points`);
+  // Each station's stream brings every fused update: the page keeps each one once.
+  check(
+      'the fused trail holds each update once', track.points <= track.last - track.first + 1,
+      `${track.points} points for #${track.first}..#${track.last}`);
+  const card = page.locator(`.target-card[data-target="${TARGET}"]`);
+  const cardStations =
+      (await card.locator('[data-field="fused-stations"]').getAttribute('data-stations'))
+          .split(',');
+  check(
+      'the target card names both stations', STATIONS.every((id) => cardStations.includes(id)),
+      cardStations.join(' '));
+  check(
+      'no availability shown before the service gives it',
+      await card.locator('[data-role="availability"]').isHidden());
+
+  // 4. The fused marker against the simulator's truth at the marker's epoch (three samples).
+  const errors = [];
+  let lastSeq = 0;
+  for (let i = 0; i < 3; ++i) {
+    const m = await until('a newer fused update', async () => {
+      const x = (await drawn(page)).markers.find((y) => y.target === TARGET);
+      return x && x.seq > lastSeq ? x : null;
+    });
+    lastSeq = m.seq;
+    const res = await fetch(`${system.simControl}/truth?t=${encodeURIComponent(m.t)}`);
+    const truth = (await res.json()).targets.find((t) => t.id === TARGET);
+    errors.push(Math.hypot(m.n - truth.northing, m.e - truth.easting));
+    await page.waitForTimeout(700);
+  }
+  const worst = Math.max(...errors);
+  check(
+      `the fused marker within ${TOLERANCE_M * 100} cm of the truth`, worst < TOLERANCE_M,
+      errors.map((e) => `${(e * 1000).toFixed(1)} mm`).join(', '));
+
+  // 5. The availability figures, once given (the page computes none of its own).
+  await page.evaluate(
+      (target) => window.gyrorts.model.setAvailability(target, {
+        fused: {fraction: 0.9987, longest_gap_s: 1.5},
+        stations: {'face-1': {fraction: 0.91, longest_gap_s: 42}},
+      }),
+      TARGET);
+  const fusedFigure = card.locator('[data-field="availability-fused"]');
+  await fusedFigure.waitFor({timeout: 5000});
+  const figure = await fusedFigure.textContent();
+  check(
+      'the availability shows when given',
+      /99\.87 %.*1\.5 s/.test(figure) &&
+          (await card.locator('[data-role="availability"]').isVisible()),
+      figure);
+
+  const shot = join(args.out, 'face.png');
+  await page.screenshot({path: shot});
+  check('screenshot written', statSync(shot).size > 10000, shot);
+  check('no script errors on the page', pageErrors.length === 0, pageErrors.join('; '));
+} catch (e) {
+  status = 1;
+  console.error(`face_test: ${e.stack ?? e.message}`);
+  if (system) console.error(`service stderr (tail):\n${system.service.stderr().slice(-2000)}`);
+} finally {
+  clearTimeout(overall);
+  if (context) await context.close().catch(() => {});
+  console.log(`stopped: ${JSON.stringify(await stopAll())}`);
+  rmSync(profile, {recursive: true, force: true});
+  if (system && status === 0)
+    system.cleanup();
+  else if (system)
+    console.error(`logs kept in ${system.work}`);
+}
+const passed = results.filter((r) => r.ok).length;
+const failed = results.length - passed + (status && passed === results.length ? 1 : 0);
+console.log(`face_test: ${seconds()}`);
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(status);
