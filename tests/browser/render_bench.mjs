@@ -1,6 +1,7 @@
 // render_bench.mjs: how long the dashboard takes to draw at 20 Hz with several targets: feeds
-// synthetic fixes into the page's model (6 trails of 3000 points, 20 Hz each) for 10 s in headless
-// Chromium and reports the frame intervals and the time of each plan redraw.
+// synthetic fixes into the page's model (6 trails of 3000 points, 20 Hz each, and a fused track of
+// 3000 points per pair of them, each update twice as from two stations' streams) for 10 s in
+// headless Chromium and reports the frame intervals and the time of each plan redraw.
 // Usage: node render_bench.mjs --gyrorts BIN --sim BIN [--source DIR] [--out DIR]
 
 import {mkdirSync, mkdtempSync, rmSync} from 'node:fs';
@@ -19,6 +20,7 @@ const {values: args} = parseArgs({
     targets: {type: 'string', default: '6'},
     hz: {type: 'string', default: '20'},
     seconds: {type: 'string', default: '10'},
+    fused: {type: 'string', default: 'true'},
   },
 });
 mkdirSync(args.out, {recursive: true});
@@ -46,7 +48,7 @@ try {
   const page = context.pages()[0] ?? (await context.newPage());
   await page.goto(`${system.base}/?access_token=demo-viewer&trail_points=3000&trail=30`);
   await page.waitForSelector('body[data-ready="true"]');
-  const result = await page.evaluate(async ({targets, hz, seconds}) => {
+  const result = await page.evaluate(async ({targets, hz, seconds, withFused}) => {
     const {model, plan} = window.gyrorts;
     const renders = [];
     const original = plan.render.bind(plan);
@@ -70,9 +72,31 @@ try {
       sigma: {northing: 0.004, easting: 0.003, height: 0.002},
       velocity: {northing: 0, easting: 0.6, height: 0},
     });
+    // The fused track of trails k and k + 1, fed like the page is: once per station's stream.
+    const fusedOf = (k, i, t) => ({
+      type: 'target',
+      target: `bench-target-${k}`,
+      seq: i + 1,
+      t: new Date(t).toISOString(),
+      northing: 3787643 + k * 6 + 4 * Math.sin(i / 200),
+      easting: 513200 + (i % 3000) * 0.03,
+      height: 34.6,
+      sigma: {northing: 0.002, easting: 0.002, height: 0.001, horizontal: 0.0028},
+      stations: [`bench-${k}`, `bench-${k + 1}`],
+      updated_by: `bench-${k}`,
+    });
+    const feedFused = (i, t) => {
+      if (!withFused) return;
+      for (let k = 0; k + 1 < targets; k += 2) {
+        const m = fusedOf(k, i, t);
+        model.addTargetFix(m);
+        model.addTargetFix(m);
+      }
+    };
     for (let k = 0; k < targets; ++k)
       for (let i = 0; i < 3000; ++i)
         model.addFix(fix(k, i, t0 + (i * 1000) / hz), Date.now(), false);
+    for (let i = 0; i < 3000; ++i) feedFused(i, t0 + (i * 1000) / hz);
     renders.length = 0;
     const frames = [];
     let last = performance.now();
@@ -86,7 +110,9 @@ try {
     requestAnimationFrame(tick);
     let i = 3000;
     const timer = setInterval(() => {
-      for (let k = 0; k < targets; ++k) model.addFix(fix(k, i, Date.now()));
+      const now = Date.now();
+      for (let k = 0; k < targets; ++k) model.addFix(fix(k, i, now));
+      feedFused(i, now);
       ++i;
     }, 1000 / hz);
     await new Promise((r) => setTimeout(r, seconds * 1000));
@@ -101,7 +127,12 @@ try {
       render_ms: {p50: q(renders, 0.5), p95: q(renders, 0.95), max: Math.max(...renders)},
       frame_ms: {p50: q(frames, 0.5), p95: q(frames, 0.95), max: Math.max(...frames)},
     };
-  }, {targets: Number(args.targets), hz: Number(args.hz), seconds: Number(args.seconds)});
+  }, {
+    targets: Number(args.targets),
+    hz: Number(args.hz),
+    seconds: Number(args.seconds),
+    withFused: args.fused !== 'false'
+  });
   console.log(JSON.stringify(result));
 } finally {
   if (context) await context.close().catch(() => {});
