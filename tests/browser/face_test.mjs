@@ -1,6 +1,6 @@
 // face_test.mjs: the dashboard on the whole face in headless Debian Chromium (playwright-core):
 // two stations on one shearer (config/scenes/face-300m-two-stations.json), their glyphs, lines
-// of sight and trails, and the fused track against the simulator's truth.
+// of sight and trails, the fused track against the simulator's truth, and one station losing it.
 // Usage: node face_test.mjs --gyrorts BIN --sim BIN --source DIR --out DIR
 
 import {mkdirSync, mkdtempSync, rmSync, statSync} from 'node:fs';
@@ -214,6 +214,42 @@ try {
       /99\.87 %.*1\.5 s/.test(figure) &&
           (await card.locator('[data-role="availability"]').isVisible()),
       figure);
+
+  // 6. A leg hides the shearer from face-2 for good: the fused track goes on with face-1 alone,
+  // and face-2's line of sight, once it gives up, is drawn as lost.
+  const truthNow = await (await fetch(`${system.simControl}/truth`)).json();
+  const st2 = truthNow.stations.find((x) => x.id === 'face-2');
+  const shearer = truthNow.targets.find((x) => x.id === TARGET);
+  const dist = Math.hypot(shearer.northing - st2.northing, shearer.easting - st2.easting);
+  const scene = await (await fetch(`${system.simControl}/scene`)).json();
+  const hide = {
+    id: 'test-crate',
+    northing: st2.northing + (8 * (shearer.northing - st2.northing)) / dist,
+    easting: st2.easting + (8 * (shearer.easting - st2.easting)) / dist,
+    radius_m: 1.5,
+  };
+  const patched = await fetch(`${system.simControl}/params`, {
+    method: 'POST',
+    body: JSON.stringify({occlusions: [...scene.occlusions, hide]}),
+  });
+  check(
+      'the simulator hides the shearer from face-2', patched.status === 200,
+      `${patched.status} ${(await patched.text()).trim()}`);
+  const alone = await until('the fused marker holding face-1 alone', async () => {
+    const m = (await drawn(page)).markers.find((x) => x.target === TARGET);
+    return m && m.stations.join(',') === 'face-1' ? m : null;
+  }, {timeoutMs: 20000});
+  check(
+      'the fused track goes on with one station', alone.stations.length === 1,
+      `#${alone.seq} from ${alone.stations.join(',')}`);
+  const lost = await until('face-2\'s sight drawn as lost', async () => {
+    const state = (await call(system.base, 'GET', '/api/v1/stations/face-2', TOKEN)).body.state;
+    const d = await drawn(page);
+    const line = d.sights.find((l) => l.station === 'face-2');
+    return state === 'target_lost' && line?.state === 'target_lost' ? line : null;
+  }, {timeoutMs: 90000, everyMs: 250});
+  check('a lost station\'s line of sight is drawn as lost', Boolean(lost));
+  console.log(`face-2 lost the shearer after ${seconds()}`);
 
   const shot = join(args.out, 'face.png');
   await page.screenshot({path: shot});
