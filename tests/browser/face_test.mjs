@@ -56,8 +56,11 @@ const drawn = (page) => page.evaluate(() => {
   const q = (sel) => [...document.querySelectorAll(sel)];
   return {
     glyphs: q('#plan g.station').map((g) => g.dataset.station),
-    sights:
-        q('#plan line.sight').map((l) => ({station: l.dataset.station, state: l.dataset.state})),
+    sights: q('#plan line.sight').map((l) => ({
+                                        station: l.dataset.station,
+                                        state: l.dataset.state,
+                                        lost: l.classList.contains('lost'),
+                                      })),
     trails: Object.fromEntries(q('#plan path.trail').map((p) => [p.dataset.key, {
                                                            points: Number(p.dataset.points),
                                                            last: Number(p.dataset.lastSeq),
@@ -199,24 +202,8 @@ try {
       `the fused marker within ${TOLERANCE_M * 100} cm of the truth`, worst < TOLERANCE_M,
       errors.map((e) => `${(e * 1000).toFixed(1)} mm`).join(', '));
 
-  // 5. The availability figures, once given (the page computes none of its own).
-  await page.evaluate(
-      (target) => window.gyrorts.model.setAvailability(target, {
-        fused: {fraction: 0.9987, longest_gap_s: 1.5},
-        stations: {'face-1': {fraction: 0.91, longest_gap_s: 42}},
-      }),
-      TARGET);
-  const fusedFigure = card.locator('[data-field="availability-fused"]');
-  await fusedFigure.waitFor({timeout: 5000});
-  const figure = await fusedFigure.textContent();
-  check(
-      'the availability shows when given',
-      /99\.87 %.*1\.5 s/.test(figure) &&
-          (await card.locator('[data-role="availability"]').isVisible()),
-      figure);
-
-  // 6. A leg hides the shearer from face-2 for good: the fused track goes on with face-1 alone,
-  // and face-2's line of sight, once it gives up, is drawn as lost.
+  // 5. An obstacle hides the shearer from face-2 for good: the fused track goes on with face-1
+  // alone, and face-2's line of sight, once it gives up, is drawn as lost.
   const truthNow = await (await fetch(`${system.simControl}/truth`)).json();
   const st2 = truthNow.stations.find((x) => x.id === 'face-2');
   const shearer = truthNow.targets.find((x) => x.id === TARGET);
@@ -248,12 +235,32 @@ try {
     const line = d.sights.find((l) => l.station === 'face-2');
     return state === 'target_lost' && line?.state === 'target_lost' ? line : null;
   }, {timeoutMs: 90000, everyMs: 250});
-  check('a lost station\'s line of sight is drawn as lost', Boolean(lost));
+  check('a lost station\'s line of sight is drawn as lost', lost.lost, JSON.stringify(lost));
   console.log(`face-2 lost the shearer after ${seconds()}`);
+
+  const other = (await drawn(page)).sights.find((l) => l.station === 'face-1');
+  check('the other station\'s line of sight is not', other && !other.lost, JSON.stringify(other));
 
   const shot = join(args.out, 'face.png');
   await page.screenshot({path: shot});
   check('screenshot written', statSync(shot).size > 10000, shot);
+  // 6. The availability figures, once given (the page computes none of its own; after the
+  // screenshot, which is to show no figures the service did not give).
+  await page.evaluate(
+      (target) => window.gyrorts.model.setAvailability(target, {
+        fused: {fraction: 0.9987, longest_gap_s: 1.5},
+        stations: {'face-1': {fraction: 0.91, longest_gap_s: 42}},
+      }),
+      TARGET);
+  const fusedFigure = card.locator('[data-field="availability-fused"]');
+  await fusedFigure.waitFor({timeout: 5000});
+  const figure = await fusedFigure.textContent();
+  check(
+      'the availability shows when given',
+      /99\.87 %.*1\.5 s/.test(figure) &&
+          (await card.locator('[data-role="availability"]').isVisible()),
+      figure);
+
   check('no script errors on the page', pageErrors.length === 0, pageErrors.join('; '));
 } catch (e) {
   status = 1;

@@ -7,7 +7,9 @@ const STALE_MS = 3000;         // no fix for this long: the rate shows 0
 const EVENT_CAP = 200;
 const LATENCY_SAMPLES = 40;
 
-export const PALETTE = ['#38bdf8', '#f59e0b', '#a78bfa', '#34d399', '#f472b6', '#facc15'];
+// Station colours in the order the stations come; amber and yellow last: they are the corridors'
+// and the warnings' colours.
+export const PALETTE = ['#38bdf8', '#f472b6', '#34d399', '#a78bfa', '#f59e0b', '#facc15'];
 
 export function trailKey(station, target) { return `${station}/${target}`; }
 
