@@ -8,7 +8,8 @@ import {test} from 'node:test';
 import {pathToFileURL} from 'node:url';
 
 const source = process.env.GYRORTS_SOURCE_DIR ?? resolve(import.meta.dirname, '../..');
-const {Model} = await import(pathToFileURL(join(source, 'api/dashboard/js/model.js')).href);
+const {availabilityFigures, Model} =
+    await import(pathToFileURL(join(source, 'api/dashboard/js/model.js')).href);
 
 const T0 = Date.parse('2026-01-01T00:00:00Z');
 function update(seq, ms, extra = {}) {
@@ -72,4 +73,28 @@ test('availability figures are kept as given and mark the target', () => {
   model.setAvailability('shearer-1', figures);
   assert.equal(model.availability.get('shearer-1'), figures);
   assert.ok(model.dirty.targets.has('shearer-1'));
+});
+
+test('the availability answer of the service becomes the card figures', () => {
+  const gap = (s) => ({start: '', end: '', duration_s: s, cause: 'occlusion', seconds: {}});
+  const answer = {
+    target: 'shearer-1',
+    window_s: 600,
+    stations: [
+      {source: 'face-1', fraction: 0.9, longest_gap: gap(42.5)},
+      {source: 'face-2', fraction: 1, longest_gap: null},
+    ],
+    fused: {source: 'fused', fraction: 0.9975, longest_gap: gap(1.5)},
+  };
+  assert.deepEqual(availabilityFigures(answer), {
+    fused: {fraction: 0.9975, longest_gap_s: 1.5},
+    stations:
+        {'face-1': {fraction: 0.9, longest_gap_s: 42.5}, 'face-2': {fraction: 1, longest_gap_s: 0}},
+  });
+  // One station, no fused track: the station's figures only.
+  assert.deepEqual(
+      availabilityFigures({stations: [answer.stations[0]], fused: null}),
+      {fused: null, stations: {'face-1': {fraction: 0.9, longest_gap_s: 42.5}}});
+  // No fix in the window: nothing to show.
+  assert.equal(availabilityFigures({stations: [], fused: null}), null);
 });

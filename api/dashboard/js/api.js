@@ -58,6 +58,9 @@ export const getStation = (id) => request('GET', `/stations/${encodeURIComponent
 export const getControlPoints = () =>
     request('GET', '/control_points').then((d) => d.control_points ?? []);
 export const getTargets = () => request('GET', '/targets').then((d) => d.targets ?? []);
+// The availability of a target since `from` (an ISO 8601 time), docs/analysis.md.
+export const getAvailability = (target, from) => request(
+    'GET', `/targets/${encodeURIComponent(target)}/availability?from=${encodeURIComponent(from)}`);
 export const getEvents = (id, limit = 30) =>
     request('GET', `/stations/${encodeURIComponent(id)}/events?limit=${limit}`)
         .then(

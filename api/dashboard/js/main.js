@@ -4,7 +4,7 @@
 import * as api from './api.js';
 import {humanState} from './commands.js';
 import {duration} from './format.js';
-import {Model} from './model.js';
+import {availabilityFigures, Model} from './model.js';
 import {EventLog, StationCard, TargetCard} from './panels.js';
 import {PlanView} from './plan.js';
 import * as session from './session.js';
@@ -87,6 +87,7 @@ async function load() {
     showSignedIn();
   for (const view of stations) startStation(view);
   loadEvents(stations.map((s) => s.id));
+  pollAvailability();
   document.body.dataset.ready = 'true';
 }
 
@@ -211,6 +212,18 @@ async function command(id, cmd, target) {
 }
 
 // --- polling ---------------------------------------------------------------------------------
+const AVAILABILITY_WINDOW_MS = 3600000;  // the last hour
+
+// Each target's availability over the last hour; without a database (503) or fixes the card
+// shows none.
+async function pollAvailability() {
+  const from = new Date(Date.now() - AVAILABILITY_WINDOW_MS).toISOString();
+  await Promise.allSettled([...model.targets.keys()].map(async (id) => {
+    const figures = availabilityFigures(await api.getAvailability(id, from));
+    if (figures) model.setAvailability(id, figures);
+  }));
+}
+
 async function pollHealth() {
   try {
     const h = await api.getHealth();
@@ -341,6 +354,7 @@ setInterval(() => {
   for (const id of targetCards.keys()) model.dirty.targets.add(id);
 }, 1000);
 setInterval(pollHealth, 5000);
+setInterval(pollAvailability, 30000);
 setInterval(pollMetrics, 5000);
 setInterval(() => model.stations.forEach((s) => refreshStation(s.id)), 15000);
 // For diagnostics from the browser console and for tests/browser/render_bench.mjs.

@@ -28,6 +28,21 @@ function median(values) {
   return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
 }
 
+// The figures a target card shows from the service's availability answer
+// (GET /targets/{id}/availability, docs/api.md): {fused, stations: {id: ...}}, each
+// {fraction, longest_gap_s}; null when the answer has no source (no fix in the window).
+export function availabilityFigures(answer) {
+  const figure = (source) => ({
+    fraction: Number(source.fraction),
+    longest_gap_s: source.longest_gap ? Number(source.longest_gap.duration_s) : 0,
+  });
+  const stations = {};
+  for (const s of answer?.stations ?? []) stations[s.source] = figure(s);
+  const fused = answer?.fused ? figure(answer.fused) : null;
+  if (!fused && !Object.keys(stations).length) return null;
+  return {fused, stations};
+}
+
 export class Model {
   constructor({trailMinutes, trailCap}) {
     this.trailMs = trailMinutes * 60000;
