@@ -125,9 +125,9 @@ TEST_F(AnalysisApi, Availability) {
   EXPECT_DOUBLE_EQ(j["window_s"].get<double>(), 3600.0);
 
   // Bad parameters: 400 naming them; an unknown target 404.
-  for (const char* bad : {"sigma_h=0", "sigma_h=x", "max_interval=-1", "max_interval=100000",
-                          "from=yesterday", "to=2024-13-01T00:00:00Z",
-                          "from=2024-01-02T00:00:00Z&to=2024-01-01T00:00:00Z"}) {
+  for (const char* bad :
+       {"sigma_h=0", "sigma_h=x", "max_interval=-1", "max_interval=100000", "from=yesterday",
+        "to=2024-13-01T00:00:00Z", "from=2024-01-02T00:00:00Z&to=2024-01-01T00:00:00Z"}) {
     SCOPED_TRACE(bad);
     const auto b = get(std::string("/targets/t1/availability?") + bad);
     ASSERT_EQ(b.status, 400u) << b.body;

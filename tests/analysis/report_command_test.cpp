@@ -311,5 +311,44 @@ TEST_F(Report, FailuresExitOne) {
   EXPECT_EQ(std::count(down.err.begin(), down.err.end(), '\n'), 1) << down.err;
 }
 
+// an-t1: 600 fixes of an-st-1 333 ms apart (199.467 s), sigma 1 mm on each axis, no fused track.
+TEST_F(Report, AvailabilityOfAStation) {
+  const std::string url = db->url();
+  auto r = gyrorts({"--db", url, "--availability", "--target", "an-t1"});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["target"], "an-t1");
+  EXPECT_NEAR(j["window_s"].get<double>(), 199.467, 1e-9);
+  EXPECT_TRUE(j["fused"].is_null());
+  ASSERT_EQ(j["stations"].size(), 1u);
+  EXPECT_EQ(j["stations"][0]["source"], "an-st-1");
+  EXPECT_EQ(j["stations"][0]["fixes"], 600);
+  EXPECT_DOUBLE_EQ(j["stations"][0]["fraction"].get<double>(), 1.0);
+  // Finer than the fixes: none qualifies, the whole window is one precision gap.
+  r = gyrorts({"--db", url, "--availability", "--target", "an-t1", "--sigma-h", "0.0005"});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["stations"][0]["fraction"].get<double>(), 0.0);
+  EXPECT_EQ(j["stations"][0]["longest_gap"]["cause"], "precision");
+  // Fixes 333 ms apart with 0.3 s allowed: 599 gaps, none of the window available.
+  r = gyrorts({"--db", url, "--availability", "--target", "an-t1", "--max-interval", "0.3"});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["stations"][0]["gap_count"], 599);
+  r = gyrorts({"--db", url, "--availability", "--target", "an-t1", "--format", "markdown"});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  EXPECT_NE(r.out.find("| an-st-1 | 600 | 600 | 100.00 |"), std::string::npos) << r.out;
+
+  for (const auto& bad : std::vector<std::vector<std::string>>{
+           {"--db", url, "--availability"},
+           {"--db", url, "--availability", "--target", "an-t1", "--sigma-h", "0"},
+           {"--db", url, "--availability", "--target", "an-t1", "--max-interval", "x"},
+           {"--db", url, "--availability", "--target", "an-t1", "--passes"}}) {
+    const auto b = gyrorts(bad);
+    EXPECT_EQ(b.exit, 2) << b.err;
+    EXPECT_EQ(b.err.rfind("gyrorts report: ", 0), 0u) << b.err;
+  }
+  EXPECT_EQ(gyrorts({"--db", url, "--availability", "--target", "an-nobody"}).exit, 1);
+}
+
 }  // namespace
 }  // namespace gyrorts::testing
