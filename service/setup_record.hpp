@@ -19,10 +19,10 @@ struct setup_record {
   double convergence = 0.0;             // meridian convergence at the station, rad
   double gyro_constant = 0.0;           // rad
   std::array<double, 16> covariance{};  // 4x4 row-major over (northing, easting, height, omega)
-  std::string method;                   // "backsight" or "free_station"
-  std::string residuals_json;           // per control point residuals, JSON array text
-  double sigma0 = 0.0;                  // a-posteriori sigma of unit weight (1 for a backsight)
-  std::string quality;  // "ok", or the name of the suspect control point test failed
+  std::string method;          // "backsight", "free_station" (no gyro) or "free_station_gyro"
+  std::string residuals_json;  // per control point residuals, JSON array text
+  double sigma0 = 0.0;         // a-posteriori sigma of unit weight (1 for a backsight)
+  std::string quality;         // "ok", or the name of the suspect control point test failed
   // The face at this set-up, JSON object text (service/station/face.hpp): the displacement from
   // the previous set-up (advance and creep) and the corridors' anchors; "{}" when none.
   std::string face_json = "{}";

@@ -136,6 +136,19 @@ std::vector<std::string> parse_ids(const field_reader& r, std::string_view name)
   return ids;
 }
 
+resetup_config parse_resetup(const field_reader& r) {
+  resetup_config c;
+  c.north_seek = r.string("north_seek", c.north_seek);
+  if (c.north_seek != "when_needed" && c.north_seek != "always")
+    throw config_error(r.key_of("north_seek"), "must be \"when_needed\" or \"always\"");
+  c.gyro_check_every_setups =
+      static_cast<int>(r.integer("gyro_check_every_setups", c.gyro_check_every_setups, 0, 100000));
+  c.gyro_check_every_hours =
+      r.number("gyro_check_every_hours", c.gyro_check_every_hours, 0.0, 24.0 * 366);
+  r.finish();
+  return c;
+}
+
 station_config parse_station(const field_reader& r) {
   station_config s;
   s.id = r.required_string("id");
@@ -185,6 +198,7 @@ station_config parse_station(const field_reader& r) {
   s.kalman_process_noise = r.number("kalman_process_noise", s.kalman_process_noise, 1e-6, 100.0);
   s.link_check = std::chrono::milliseconds(
       static_cast<std::int64_t>(1000.0 * r.number("link_check_s", 5.0, 0.0, 3600.0)));
+  s.resetup = parse_resetup(r.object("resetup"));
   r.finish();
   return s;
 }

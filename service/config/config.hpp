@@ -102,6 +102,15 @@ struct instrument_config {
   std::uint64_t trace_max_bytes = 16 * 1024 * 1024;  // then the file becomes FILE.1
 };
 
+// How a set-up after the first orients (docs/configuration.md, "stations[].resetup"): by free
+// station on the control points without a north seek when they suffice, with the gyro's north
+// seek on a schedule as a check.
+struct resetup_config {
+  std::string north_seek = "when_needed";  // "when_needed" or "always"
+  int gyro_check_every_setups = 0;         // > 0: every N-th set-up runs the gyro; 0: never
+  double gyro_check_every_hours = 0.0;     // > 0: a north seek when the last is this old; 0: never
+};
+
 struct station_config {
   std::string id;
   instrument_config instrument;
@@ -129,6 +138,7 @@ struct station_config {
   double kalman_process_noise = 0.5;  // m/s^2
   // In a waiting state, how often the station checks that the instrument still answers (0: never).
   std::chrono::milliseconds link_check{5000};
+  resetup_config resetup;
 };
 
 struct token_config {

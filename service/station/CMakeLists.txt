@@ -2,6 +2,7 @@
 target_sources(gyrorts_service PRIVATE
   state_machine.cpp
   automatic_mode.cpp
+  orientation_choice.cpp
   search_plan.cpp
   capabilities.cpp
   validation.cpp

@@ -14,6 +14,12 @@ std::optional<automatic_step> automatic_choice(const automatic_inputs& in) {
       // Level again, 1 s later per set-up failure in a row, at most 30 s.
       return automatic_step{e::level, milliseconds(1000 * std::clamp(in.setup_failures, 0, 30))};
     case station_state::ready_for_control_point:
+      // Without the gyro, as many failures in a row as control points (or the most allowed): the
+      // gyro orients instead, before any alert.
+      if (in.gyro_fallback &&
+          in.control_point_failures >=
+              std::clamp(in.control_points, 1, std::max(in.max_control_point_failures, 1)))
+        return automatic_step{e::orient, milliseconds(0)};
       if (in.control_point_failures >= in.max_control_point_failures)
         return automatic_step{e::gave_up, milliseconds(0)};
       if (in.free_station && in.every_control_point_tried && in.has_sights)

@@ -20,6 +20,10 @@ struct automatic_inputs {
   bool found_is_valid = false;             // the prism found passed its checks
   bool has_target = false;                 // a target configured, or one requested
   int target_failures = 0;                 // target searches that failed in a row
+  // The set-up orients without the gyro although the station has one: after as many control
+  // point failures in a row as `control_points`, it falls back to a north seek (orient).
+  bool gyro_fallback = false;
+  int control_points = 0;  // control points the station lists
 };
 
 // The instruction an operator would give and how long to wait before it.

@@ -118,6 +118,8 @@ constexpr std::array table{
     transition_row{s::control_point_found, e::moved, s::levelling},
     transition_row{s::set_up, e::moved, s::levelling},
     transition_row{s::target_found, e::moved, s::levelling},
+    // A support controller says so at the advance, when the prism's lock has just gone.
+    transition_row{s::searching_target, e::moved, s::levelling},
     transition_row{s::tracking, e::moved, s::levelling},
     transition_row{s::target_lost, e::moved, s::levelling},
     transition_row{s::alert, e::moved, s::levelling},

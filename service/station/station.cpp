@@ -203,6 +203,10 @@ result<station_state> station::apply_instruction(station_event_kind event,
   if (event == station_event_kind::accept && state_ == station_state::target_found)
     target_failures_ = 0;
   if (event == station_event_kind::moved) moved_since_setup_ = true;
+  // Orienting again while waiting for a control point: the control points did not suffice
+  // without the gyro (or an operator asks for the gyro), so the north seek runs.
+  if (event == station_event_kind::orient && state_ == station_state::ready_for_control_point)
+    gyro_fallback_ = true;
   if (event == station_event_kind::moved || event == station_event_kind::reset) forget_setup();
   if (event == station_event_kind::reset) {
     control_point_failures_ = 0;
@@ -364,7 +368,9 @@ void station::decide() {
   in.setup_failures = setup_failures_;
   in.control_point_failures = control_point_failures_;
   in.max_control_point_failures = config_.max_control_point_failures;
-  in.free_station = config_.setup_method == "free_station" || !caps_.gyro;
+  in.free_station = config_.setup_method == "free_station" || !orient_by_gyro_;
+  in.gyro_fallback = caps_.gyro && !orient_by_gyro_;
+  in.control_points = static_cast<int>(config_.control_points.size());
   in.every_control_point_tried = next_control_point_ >= config_.control_points.size();
   in.has_sights = !sights_.empty();
   in.found_is_valid = found_verdict_ && found_verdict_->valid;

@@ -236,6 +236,12 @@ class station : public std::enable_shared_from_this<station> {
   std::optional<std::string> requested_target_;
   std::optional<double> omega_gyro_;
   drivers::capabilities caps_;  // in use: set at every connect
+  // How the current set-up orients (service/station/orientation_choice.hpp): by the gyro's north
+  // seek, or without it from the control points alone; and what the next choice depends on.
+  bool orient_by_gyro_ = false;
+  bool gyro_fallback_ = false;   // the control points did not suffice: orient again by the gyro
+  int setups_without_gyro_ = 0;  // set-ups without the gyro since the last north seek
+  std::optional<std::chrono::steady_clock::time_point> last_north_seek_;  // since the start
   // Without a gyro: the orientation the first control point of this set-up gives (with the
   // uncertainty of the approximate position behind it), and the last set-up's, where to look first.
   std::optional<double> omega_estimate_;

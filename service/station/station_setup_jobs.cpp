@@ -5,6 +5,7 @@
 #include "geo/angles.hpp"
 #include "geo/orientation.hpp"
 #include "service/station/capabilities.hpp"
+#include "service/station/orientation_choice.hpp"
 #include "service/station/search_plan.hpp"
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace gyrorts::service {
 
@@ -76,6 +78,25 @@ asio::awaitable<void> station::level_job(std::uint64_t g) {
     co_await compensator_job(g);
     co_return;
   }
+  // After a support advance the compensator may take the new tilt as it is: the levelling device
+  // runs only when the tilt is beyond the compensator's range.
+  if (moved_since_setup_) {
+    auto tilt = co_await instrument_->read_compensator();
+    if (!current(g)) co_return;
+    const double range = geo::arcsec_to_rad(config_.instrument.compensator_range_arcsec);
+    if (tilt && tilt->level && std::hypot(tilt->cross_tilt_rad, tilt->length_tilt_rad) <= range) {
+      level_ = *tilt;
+      level_->compensator_range_rad = range;
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "tilt %.1f\" x %.1f\" (compensator: within its range after the advance, no "
+                    "levelling run)",
+                    geo::rad_to_arcsec(tilt->cross_tilt_rad),
+                    geo::rad_to_arcsec(tilt->length_tilt_rad));
+      respond(g, station_event_kind::levelled, text);
+      co_return;
+    }
+  }
   auto status = co_await instrument_->level();
   if (!current(g)) co_return;
   if (!status) {
@@ -128,7 +149,20 @@ asio::awaitable<void> station::compensator_job(std::uint64_t g) {
 
 asio::awaitable<void> station::orient_job(std::uint64_t g) {
   omega_estimate_.reset();
-  if (!caps_.gyro) {
+  orientation_inputs in;
+  in.gyro = caps_.gyro;
+  in.control_points = config_.control_points.size();
+  in.policy = config_.resetup;
+  in.north_seek_since_start = last_north_seek_.has_value();
+  in.control_points_failed = std::exchange(gyro_fallback_, false);
+  in.setups_without_gyro = setups_without_gyro_;
+  if (last_north_seek_)
+    in.hours_since_north_seek = std::chrono::duration<double, std::ratio<3600>>(
+                                    std::chrono::steady_clock::now() - *last_north_seek_)
+                                    .count();
+  const auto choice = choose_orientation(in);
+  orient_by_gyro_ = choice.by == orientation_by::gyro;
+  if (!orient_by_gyro_) {
     omega_gyro_.reset();
     if (config_.control_points.size() < 2) {
       respond(g, station_event_kind::gave_up,
@@ -137,10 +171,12 @@ asio::awaitable<void> station::orient_job(std::uint64_t g) {
       co_return;
     }
     setup_failures_ = 0;
-    respond(g, station_event_kind::oriented,
-            "no gyro: the orientation comes from the control points (free station)");
+    respond(g, station_event_kind::oriented, choice.reason + " (free station)");
     co_return;
   }
+  // Falling back from the control points: the gyro's set-up gets its own count of failures, and
+  // keeps the control points registered so far.
+  if (in.control_points_failed) control_point_failures_ = 0;
   auto seek = co_await instrument_->north_seek();
   if (!current(g)) co_return;
   if (!seek) {
@@ -148,6 +184,8 @@ asio::awaitable<void> station::orient_job(std::uint64_t g) {
     fail_job(g, seek.error(), station_event_kind::orient_failed, "north seek");
     co_return;
   }
+  last_north_seek_ = std::chrono::steady_clock::now();
+  setups_without_gyro_ = 0;
   // The latest accepted calibration of this instrument, else the configured constant.
   const auto [constant, calibration] = gyro_constant_in_use();
   gyro_constant_used_ = constant;
@@ -161,7 +199,7 @@ asio::awaitable<void> station::orient_job(std::uint64_t g) {
                 geo::rad_to_deg(omega), geo::rad_to_arcsec(site_.convergence),
                 geo::rad_to_arcsec(constant),
                 calibration ? (", calibration " + std::to_string(calibration)).c_str() : "");
-  respond(g, station_event_kind::oriented, text);
+  respond(g, station_event_kind::oriented, std::string(text) + "; " + choice.reason);
 }
 
 std::pair<const control_point_config*, verdict> station::identify_control_point(
@@ -219,7 +257,7 @@ asio::awaitable<void> station::search_control_point_job(std::uint64_t g) {
   const auto& ids = config_.control_points;
   const std::string id = ids[next_control_point_ % ids.size()];
   const auto* cp = cat->control_point(id);
-  if (!cp || (caps_.gyro && !omega_gyro_)) {
+  if (!cp || (orient_by_gyro_ && !omega_gyro_)) {
     ++control_point_failures_;
     respond(g, station_event_kind::not_found,
             cp ? "not oriented" : "control point " + id + " is no longer configured");
@@ -288,7 +326,7 @@ asio::awaitable<void> station::search_control_point_job(std::uint64_t g) {
     last_reason = std::string(at.what) + ": " + v.reason;
   }
   ++control_point_failures_;
-  if (!caps_.gyro && sights_.size() == 1) {
+  if (!orient_by_gyro_ && sights_.size() == 1) {
     // Where the first control point's orientation points there is no second one: the first may
     // have been another prism at its distance. The sights start afresh, with a new sweep.
     sights_.clear();
@@ -311,7 +349,7 @@ asio::awaitable<void> station::register_job(std::uint64_t g) {
     }
     // Its own prism constant: without an orientation the prism found may be another control
     // point than the one searched for.
-    if (!caps_.gyro) {
+    if (!orient_by_gyro_) {
       auto prism = co_await instrument_->set_prism_constant(cp->prism_constant);
       if (!current(g)) co_return;
       if (!prism) {
@@ -350,7 +388,7 @@ asio::awaitable<void> station::register_job(std::uint64_t g) {
     sight.reflector_height = cp->reflector_height;
     sights_.push_back(sight);
     ++next_control_point_;
-    if (!caps_.gyro && sights_.size() == 1) {
+    if (!orient_by_gyro_ && sights_.size() == 1) {
       // The first control point orients the search for the others, as well as the approximate
       // position allows.
       const geo::grid_point approx{config_.approx_northing, config_.approx_easting,
@@ -361,8 +399,8 @@ asio::awaitable<void> station::register_job(std::uint64_t g) {
           geo::normalize_2pi(geo::grid_bearing(approx, sight.control_point) - sight.observation.hz);
       omega_estimate_uncertainty_ = std::atan2(config_.approx_tolerance, std::max(horizontal, 1.0));
     }
-    // Without a gyro every set-up is a free station on all the station's control points.
-    const bool more = (config_.setup_method == "free_station" || !caps_.gyro) &&
+    // Without the gyro every set-up is a free station on all the station's control points.
+    const bool more = (config_.setup_method == "free_station" || !orient_by_gyro_) &&
                       next_control_point_ < config_.control_points.size();
     if (more) {
       respond(g, station_event_kind::sight_registered,
@@ -413,15 +451,20 @@ asio::awaitable<void> station::register_job(std::uint64_t g) {
             "free station refused: control point " + *solution.suspect + " fails the blunder test");
     co_return;
   }
-  finish_setup(solution.setup, "free_station", residuals.dump(), solution.sigma0, "ok");
+  // The method says where the orientation came from: the control points alone, or with the
+  // gyro's omega as one more observation.
+  finish_setup(solution.setup, omega_gyro_ ? "free_station_gyro" : "free_station", residuals.dump(),
+               solution.sigma0, "ok");
   respond(g, station_event_kind::registered,
-          "free station on " + std::to_string(sights_.size()) + " control points, sigma0 " +
+          "free station on " + std::to_string(sights_.size()) + " control points" +
+              (omega_gyro_ ? " with the gyro's omega" : ", no north seek") + ", sigma0 " +
               std::to_string(solution.sigma0));
 }
 
 void station::finish_setup(const geo::station_setup& setup, std::string method,
                            std::string residuals, double sigma0, std::string quality) {
   setup_ = setup;
+  if (!omega_gyro_) ++setups_without_gyro_;
   omega_prior_ = setup.omega;  // where the next set-up without a gyro looks first
   sweep_from_.reset();
   control_point_failures_ = 0;

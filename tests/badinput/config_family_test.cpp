@@ -76,6 +76,7 @@ std::vector<json> config_out_of_range(const std::string& p, const json& v) {
   if (v.is_number_integer()) return {-1, 1.5, 1e300};
   if (v.is_number()) return {1e300, -1e300};
   if (v.is_string()) {
+    if (last_key(p) == "north_seek") return {"sometimes"};
     const auto it = refused.find(last_key(p));
     if (it != refused.end()) return {it->second};
     // An element of an id list: empty, or naming nothing configured.

@@ -247,7 +247,7 @@ TEST(PaperScene, FreeStationOnTwoControlPointsRemovesTheGyroError) {
   const auto run = run_paper_scene("free_station");
   ASSERT_EQ(run.per_target.size(), paper_targets.size());
   ASSERT_FALSE(run.setups.empty());
-  EXPECT_EQ(run.setups.front().method, "free_station");
+  EXPECT_EQ(run.setups.front().method, "free_station_gyro");  // the first set-up runs the gyro
   expect_sequence_never_repeats(run.fixes);
   for (const auto& [id, a] : run.per_target) {
     SCOPED_TRACE(id);

@@ -167,7 +167,7 @@ TEST_P(InstrumentProfile, TheDemoFaceTracksWithinACentimetre) {
     const auto truth = nlohmann::json::parse(http_get(sim.control_port, "/truth").body);
     ASSERT_FALSE(h.setups().empty());
     const auto setup = h.setups().back();
-    EXPECT_EQ(setup.method, "free_station");
+    EXPECT_EQ(setup.method, c.gyro ? "free_station_gyro" : "free_station");
     EXPECT_NEAR(setup.northing, truth["station"]["northing"].get<double>(), 0.005);
     EXPECT_NEAR(setup.easting, truth["station"]["easting"].get<double>(), 0.005);
     EXPECT_NEAR(setup.height, truth["station"]["height"].get<double>(), 0.005);

@@ -91,6 +91,40 @@ TEST(AutomaticMode, EachWaitingStateGivesTheDocumentedInstructionAfterTheDocumen
             i.has_sights = true;
           }),
        step(e::search_control_point)},
+      // Without the gyro on a station that has one: after as many failures in a row as control
+      // points (at most the failure limit), orient, i.e. run the north seek, before any alert.
+      {"without the gyro, 1 failure of 2 control points",
+       at(s::ready_for_control_point,
+          [](auto& i) {
+            i.gyro_fallback = true;
+            i.control_points = 2;
+            i.control_point_failures = 1;
+          }),
+       step(e::search_control_point, 500)},
+      {"without the gyro, 2 failures of 2 control points",
+       at(s::ready_for_control_point,
+          [](auto& i) {
+            i.gyro_fallback = true;
+            i.control_points = 2;
+            i.control_point_failures = 2;
+          }),
+       step(e::orient)},
+      {"without the gyro, 3 control points and a failure limit of 3",
+       at(s::ready_for_control_point,
+          [](auto& i) {
+            i.gyro_fallback = true;
+            i.control_points = 8;
+            i.max_control_point_failures = 3;
+            i.control_point_failures = 3;
+          }),
+       step(e::orient)},
+      {"with the gyro, 2 failures of 2 control points",
+       at(s::ready_for_control_point,
+          [](auto& i) {
+            i.control_points = 2;
+            i.control_point_failures = 2;
+          }),
+       step(e::search_control_point, 1000)},
       // found: accept a valid prism, refuse another.
       {"control point found, valid",
        at(s::control_point_found, [](auto& i) { i.found_is_valid = true; }), step(e::accept)},

@@ -141,6 +141,39 @@ TEST(Config, BadValuesNameTheirKey) {
   EXPECT_EQ(error_key(doc), "/stations");
 }
 
+// stations[].resetup: the fast re-set-up by default, the two checks off; each bad value names
+// its key.
+TEST(Config, TheResetupBlock) {
+  auto c = parse_config(minimal());
+  EXPECT_EQ(c.stations[0].resetup.north_seek, "when_needed");
+  EXPECT_EQ(c.stations[0].resetup.gyro_check_every_setups, 0);
+  EXPECT_DOUBLE_EQ(c.stations[0].resetup.gyro_check_every_hours, 0.0);
+  auto doc = minimal();
+  doc["stations"][0]["resetup"] = {
+      {"north_seek", "always"}, {"gyro_check_every_setups", 5}, {"gyro_check_every_hours", 8.5}};
+  c = parse_config(doc);
+  EXPECT_EQ(c.stations[0].resetup.north_seek, "always");
+  EXPECT_EQ(c.stations[0].resetup.gyro_check_every_setups, 5);
+  EXPECT_DOUBLE_EQ(c.stations[0].resetup.gyro_check_every_hours, 8.5);
+  const std::vector<std::pair<nlohmann::json, std::string>> bad{
+      {{{"north_seek", "sometimes"}}, "/stations/0/resetup/north_seek"},
+      {{{"north_seek", 1}}, "/stations/0/resetup/north_seek"},
+      {{{"gyro_check_every_setups", -1}}, "/stations/0/resetup/gyro_check_every_setups"},
+      {{{"gyro_check_every_setups", 2.5}}, "/stations/0/resetup/gyro_check_every_setups"},
+      {{{"gyro_check_every_hours", -0.5}}, "/stations/0/resetup/gyro_check_every_hours"},
+      {{{"gyro_check_every_hours", "daily"}}, "/stations/0/resetup/gyro_check_every_hours"},
+      {{{"gyro_check_every_day", 1}}, "/stations/0/resetup/gyro_check_every_day"},
+  };
+  for (const auto& [block, key] : bad) {
+    doc = minimal();
+    doc["stations"][0]["resetup"] = block;
+    EXPECT_EQ(error_key(doc), key) << block.dump();
+  }
+  doc = minimal();
+  doc["stations"][0]["resetup"] = "fast";
+  EXPECT_EQ(error_key(doc), "/stations/0/resetup");
+}
+
 // The replay memory: a time span by default; the older count key alone keeps its meaning; both
 // apply when both are given; a bad value names its key.
 TEST(Config, TheReplayMemoryKeys) {
