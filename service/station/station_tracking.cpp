@@ -98,11 +98,16 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
   if (const auto it = filters_.find(id); it != filters_.end()) plan_in.filter = &it->second;
   plan_in.now_s = seconds_since_epoch(clock::now());
   plan_in.power_search = caps_.power_search;
-  const auto attempts = plan_target_search(plan_in);
+  auto attempts = plan_target_search(plan_in);
+  // A PowerSearch stops at the first prism of its sweep: when that is not the target (a control
+  // point further along the face, say), the rest of the window is swept on either side of it, at
+  // most twice per search.
+  int resweeps = 0;
+  const double margin = geo::deg_to_rad(0.5);
 
   std::string last_reason = "nothing found";
   for (std::size_t i = 0; i < attempts.size(); ++i) {
-    const auto& at = attempts[i];
+    const auto at = attempts[i];
     auto m = co_await search_and_measure(at.hz, at.v, at.window, at.range);
     if (!current(g) || instrument_restarted(g)) co_return;
     if (!m) {
@@ -120,6 +125,15 @@ asio::awaitable<void> station::search_target_job(std::uint64_t g) {
     const geo::polar_observation obs{m->hz, m->v, *m->slope};
     const auto pf = geo::compute_fix(setup, obs, target->reflector_height, site_.reduction, sigma);
     auto v = validate_target(*target, pf.position, cat->control_points);
+    const double off = geo::angle_difference(m->hz, at.hz);
+    if (!v.valid && at.range && resweeps < 2 && std::abs(off) < 0.5 * at.window) {
+      ++resweeps;
+      for (const auto& [from, to] :
+           {std::pair{-0.5 * at.window, off - margin}, std::pair{off + margin, 0.5 * at.window}})
+        if (to - from > 2.0 * margin)
+          attempts.push_back({geo::normalize_2pi(at.hz + 0.5 * (from + to)), at.v, to - from,
+                              "corridor beside a prism refused", at.range});
+    }
     if (v.valid || i + 1 == attempts.size()) {
       found_sight_ = obs;
       found_verdict_ = verdict{v.valid, std::string(at.what) + ": " + v.reason};

@@ -55,6 +55,9 @@ TEST(StationCalibration, RunsAreStoredThenTheStationTracksAgainAndUsesAnAccepted
   station_rig r;
   // The gyro reads 12" too little: the constant is +12" (the rig's convergence is 0).
   r.script->gyro_error = geo::arcsec_to_rad(-12.0);
+  // The set-up after the move below runs the north seek (by default it would orient from the
+  // two control points alone), so that it shows the constant it uses.
+  r.config.resetup.north_seek = "always";
   ASSERT_TRUE(set_up_free_station(r));
   ASSERT_TRUE(r.command("search_target", "face-1").has_value());
   ASSERT_TRUE(r.reach(st::target_found));
