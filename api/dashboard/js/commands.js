@@ -38,6 +38,7 @@ export const INSTRUCTIONS = Object.freeze({
   ],
   searching_target: [
     ['stop', 'set_up'],
+    ['moved', 'levelling'],
     ['reset', 'idle'],
   ],
   target_found: [

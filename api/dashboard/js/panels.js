@@ -97,7 +97,7 @@ export class StationCard {
     this.updateStream(s.stream, now);
 
     const su = s.setup;
-    this.f.method.textContent = su ? su.method.replace('_', ' ') : 'not set up';
+    this.f.method.textContent = su ? su.method.replaceAll('_', ' ') : 'not set up';
     this.f.quality.textContent = su ?
         `${su.quality ?? '—'}${Number.isFinite(su.sigma0) ? ` · σ₀ ${fixed(su.sigma0, 2)}` : ''}` :
                                                             '—';
