@@ -49,5 +49,5 @@ e2e_add_test(e2e_site_tests TIMEOUT 300 SOURCES site_test.cpp)
 e2e_add_test(e2e_calibration_tests TIMEOUT 480 SOURCES calibration_test.cpp)
 # The whole face: one simulator of two stations, both tracking the one shearer.
 e2e_add_test(e2e_whole_face_tests TIMEOUT 420 SOURCES whole_face_test.cpp)
-# Set up again after an advance: both stations at the gyro's real duration (about 6 min).
+# Set up again after an advance: both stations at the gyro's real duration (5.5 to 7.5 min).
 e2e_add_test(e2e_resetup_tests TIMEOUT 600 SOURCES resetup_test.cpp)
