@@ -4,8 +4,8 @@
 import * as api from './api.js';
 import {humanState} from './commands.js';
 import {duration} from './format.js';
-import {Model} from './model.js';
-import {EventLog, StationCard} from './panels.js';
+import {availabilityFigures, Model} from './model.js';
+import {EventLog, StationCard, TargetCard} from './panels.js';
 import {PlanView} from './plan.js';
 import * as session from './session.js';
 import {StationStream} from './stream.js';
@@ -17,6 +17,7 @@ const plan = new PlanView(document.getElementById('plan'), model, opts);
 const events = new EventLog(document.getElementById('events'));
 const REWIND_MARGIN = 100;
 const cards = new Map();
+const targetCards = new Map();
 const streams = new Map();
 let role = 'anonymous';
 const $ = (sel) => document.querySelector(sel);
@@ -86,6 +87,7 @@ async function load() {
     showSignedIn();
   for (const view of stations) startStation(view);
   loadEvents(stations.map((s) => s.id));
+  pollAvailability();
   document.body.dataset.ready = 'true';
 }
 
@@ -113,6 +115,8 @@ function startStation(view) {
     startSince: since,
     fallbackSince: fallback,
     onFix: (fix, live) => model.addFix(fix, Date.now(), live),
+    // Every station's stream brings each fused-track frame: the model keeps the first.
+    onTarget: (msg) => model.addTargetFix(msg),
     onState: (msg) => {
       model.addStateMessage(msg);
       refreshStation(msg.station);
@@ -208,6 +212,18 @@ async function command(id, cmd, target) {
 }
 
 // --- polling ---------------------------------------------------------------------------------
+const AVAILABILITY_WINDOW_MS = 3600000;  // the last hour
+
+// Each target's availability over the last hour; without a database (503) or fixes the card
+// shows none.
+async function pollAvailability() {
+  const from = new Date(Date.now() - AVAILABILITY_WINDOW_MS).toISOString();
+  await Promise.allSettled([...model.targets.keys()].map(async (id) => {
+    const figures = availabilityFigures(await api.getAvailability(id, from));
+    if (figures) model.setAvailability(id, figures);
+  }));
+}
+
 async function pollHealth() {
   try {
     const h = await api.getHealth();
@@ -252,6 +268,17 @@ function savePositions() {
 }
 
 // --- drawing ---------------------------------------------------------------------------------
+// A target's card, made when its first fused update or its availability comes.
+function targetCard(id) {
+  let card = targetCards.get(id);
+  if (!card) {
+    card = new TargetCard(id);
+    targetCards.set(id, card);
+    $('#targets').appendChild(card.node);
+  }
+  return card;
+}
+
 function renderHeader() {
   const phases = [...model.stations.values()].map((s) => s.stream.phase);
   const live = phases.filter((p) => p === 'live').length;
@@ -275,6 +302,8 @@ function frame() {
   }
   for (const id of model.dirty.stations)
     cards.get(id)?.update(model.station(id), model, role, targets, now);
+  for (const id of model.dirty.targets) targetCard(id).update(model, now);
+  model.dirty.targets.clear();
   if (model.dirty.stations.size) model.dirty.header = true;
   model.dirty.stations.clear();
   if (model.dirty.events) {
@@ -322,8 +351,10 @@ window.addEventListener('pagehide', savePositions);
 setInterval(savePositions, 1000);
 setInterval(() => {
   for (const id of model.stations.keys()) model.markStation(id);  // rate staleness, countdowns
+  for (const id of targetCards.keys()) model.dirty.targets.add(id);
 }, 1000);
 setInterval(pollHealth, 5000);
+setInterval(pollAvailability, 30000);
 setInterval(pollMetrics, 5000);
 setInterval(() => model.stations.forEach((s) => refreshStation(s.id)), 15000);
 // For diagnostics from the browser console and for tests/browser/render_bench.mjs.
