@@ -38,6 +38,9 @@ struct calibration_site {
     auto& st = config["stations"][0];
     st["control_points"] = json::array({"CP-R1", "CP-R2"});
     st["setup_method"] = "free_station";
+    // Every set-up runs the north seek (by default one after `moved` orients from the two control
+    // points alone): the set-ups after `moved` below show the constant the gyro's ω used.
+    st["resetup"] = {{"north_seek", "always"}};
     start();
   }
   ~calibration_site() {
