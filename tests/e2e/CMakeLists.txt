@@ -51,3 +51,5 @@ e2e_add_test(e2e_calibration_tests TIMEOUT 480 SOURCES calibration_test.cpp)
 e2e_add_test(e2e_whole_face_tests TIMEOUT 420 SOURCES whole_face_test.cpp)
 # Availability on the whole face: the shearer passes a leg hiding it from one station.
 e2e_add_test(e2e_availability_tests TIMEOUT 360 SOURCES availability_test.cpp)
+# Set up again after an advance: both stations at the gyro's real duration (5.5 to 7.5 min).
+e2e_add_test(e2e_resetup_tests TIMEOUT 600 SOURCES resetup_test.cpp)
