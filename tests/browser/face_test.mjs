@@ -35,6 +35,11 @@ try {
 const TOKEN = 'demo-operator';
 const STATIONS = ['face-1', 'face-2'];  // config/face-300m-two-stations.json's station ids
 const TARGET = 'shearer-1';
+const DB_URL = process.env.GYRORTS_TEST_DB_URL;
+if (!DB_URL) {
+  console.error('face_test: GYRORTS_TEST_DB_URL is not set (scripts/test sets it)');
+  process.exit(1);
+}
 const TOLERANCE_M = 0.03;  // fused marker against the truth, horizontally
 const LIMIT_MS = 150000;
 const started = Date.now();
@@ -97,6 +102,8 @@ try {
     dashboardDir: join(args.source, 'api/dashboard'),
     outDir: args.out,
     stations: STATIONS,
+    // The availability needs the stored fixes: the test database scripts/test starts.
+    serveArgs: ['--db', DB_URL],
     editScene: (scene) => {
       // The north seek (300 s) and the levelling (60 s) in well under a second each.
       scene.time_scale = 1000;
@@ -179,9 +186,6 @@ try {
   check(
       'the target card names both stations', STATIONS.every((id) => cardStations.includes(id)),
       cardStations.join(' '));
-  check(
-      'no availability shown before the service gives it',
-      await card.locator('[data-role="availability"]').isHidden());
 
   // 4. The fused marker against the simulator's truth at the marker's epoch (three samples).
   const errors = [];
@@ -244,22 +248,42 @@ try {
   const shot = join(args.out, 'face.png');
   await page.screenshot({path: shot});
   check('screenshot written', statSync(shot).size > 10000, shot);
-  // 6. The availability figures, once given (the page computes none of its own; after the
-  // screenshot, which is to show no figures the service did not give).
-  await page.evaluate(
-      (target) => window.gyrorts.model.setAvailability(target, {
-        fused: {fraction: 0.9987, longest_gap_s: 1.5},
-        stations: {'face-1': {fraction: 0.91, longest_gap_s: 42}},
-      }),
-      TARGET);
+  // 6. The availability as the service gives it: the page's figures against
+  // GET /targets/{id}/availability over the window the page asked for (the page computes none of
+  // its own): since the first fix, this run being shorter than the page's hour.
   const fusedFigure = card.locator('[data-field="availability-fused"]');
-  await fusedFigure.waitFor({timeout: 5000});
-  const figure = await fusedFigure.textContent();
+  await until('the fused availability on the page', async () => {
+    await page.evaluate(() => window.gyrorts.pollAvailability());
+    return (await fusedFigure.count()) > 0;
+  }, {timeoutMs: 30000, everyMs: 1000});
+  const shown = Number(await fusedFigure.getAttribute('data-fraction'));
+  const from = await card.locator('[data-role="availability"]').getAttribute('data-from');
+  const first = await call(
+      system.base, 'GET',
+      `/api/v1/tracks?target=${TARGET}&from=${
+          encodeURIComponent(new Date(Date.now() - 3600000).toISOString())}&limit=1`,
+      TOKEN);
   check(
-      'the availability shows when given',
-      /99\.87 %.*1\.5 s/.test(figure) &&
-          (await card.locator('[data-role="availability"]').isVisible()),
-      figure);
+      'the window starts at the first fix of the last hour',
+      first.status === 200 && Date.parse(first.body.fixes[0].t) === Date.parse(from),
+      `${from} against ${JSON.stringify(first.body.fixes?.[0]?.t)}`);
+  const rest = await call(
+      system.base, 'GET', `/api/v1/targets/${TARGET}/availability?from=${encodeURIComponent(from)}`,
+      TOKEN);
+  check(
+      'the page shows the service\'s fused availability',
+      rest.status === 200 && rest.body.fused && Math.abs(rest.body.fused.fraction - shown) < 0.02,
+      `page ${shown}, service ${JSON.stringify(rest.body.fused?.fraction)}`);
+  const stationFigures = await Promise.all(STATIONS.map(
+      (id) => card.locator(`[data-field="availability-${id}"]`).getAttribute('data-fraction')));
+  check(
+      'and each station\'s', STATIONS.every((id, k) => {
+        const mine = rest.body.stations?.find((x) => x.source === id);
+        return mine && Math.abs(mine.fraction - Number(stationFigures[k])) < 0.02;
+      }),
+      `page ${stationFigures.join(' ')}, service ${
+          (rest.body.stations ?? []).map((x) => `${x.source}=${x.fraction}`).join(' ')}`);
+  check('the block is visible', await card.locator('[data-role="availability"]').isVisible());
 
   check('no script errors on the page', pageErrors.length === 0, pageErrors.join('; '));
 } catch (e) {

@@ -125,6 +125,7 @@ export async function startSystem({
   outDir,
   stations = ['rts-1'],
   editScene,
+  serveArgs = [],
   timeoutMs = 60000
 }) {
   const work = mkdtempSync(join(outDir, 'run-'));
@@ -161,6 +162,7 @@ export async function startSystem({
         // This run's own journal: the shipped config's is beside it, shared by every run.
         '--journal',
         join(work, 'journal'),
+        ...serveArgs,
       ],
       {
         cwd: work,

@@ -58,6 +58,12 @@ export const getStation = (id) => request('GET', `/stations/${encodeURIComponent
 export const getControlPoints = () =>
     request('GET', '/control_points').then((d) => d.control_points ?? []);
 export const getTargets = () => request('GET', '/targets').then((d) => d.targets ?? []);
+// The epoch of a target's first stored fix since `from` (an ISO 8601 time), or null.
+export const getFirstFixTime = (target, from) =>
+    request(
+        'GET',
+        `/tracks?target=${encodeURIComponent(target)}&from=${encodeURIComponent(from)}&limit=1`)
+        .then((d) => d.fixes?.[0]?.t ?? null);
 // The availability of a target since `from` (an ISO 8601 time), docs/analysis.md.
 export const getAvailability = (target, from) => request(
     'GET', `/targets/${encodeURIComponent(target)}/availability?from=${encodeURIComponent(from)}`);
@@ -82,7 +88,8 @@ export const getCalibrations = (id) =>
     request('GET', `/stations/${encodeURIComponent(id)}/gyro_calibrations`)
         .then((d) => d.gyro_calibrations ?? []);
 export const acceptCalibration = (id, n) => request(
-    'POST', `/stations/${encodeURIComponent(id)}/gyro_calibrations/${encodeURIComponent(n)}/accept`);
+    'POST',
+    `/stations/${encodeURIComponent(id)}/gyro_calibrations/${encodeURIComponent(n)}/accept`);
 
 // The token's role, found without side effects: an empty command body is refused as malformed
 // (400) after the access check, so an operator gets 400 and a viewer 403. Answers 'operator',

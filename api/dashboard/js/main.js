@@ -214,13 +214,18 @@ async function command(id, cmd, target) {
 // --- polling ---------------------------------------------------------------------------------
 const AVAILABILITY_WINDOW_MS = 3600000;  // the last hour
 
-// Each target's availability over the last hour; without a database (503) or fixes the card
-// shows none.
+// Each target's availability over the last hour, or since its first fix when that is later (a
+// service that started a few minutes ago is judged on those minutes); without a database (503) or
+// fixes the card shows none.
 async function pollAvailability() {
-  const from = new Date(Date.now() - AVAILABILITY_WINDOW_MS).toISOString();
+  const hour = new Date(Date.now() - AVAILABILITY_WINDOW_MS).toISOString();
   await Promise.allSettled([...model.targets.keys()].map(async (id) => {
-    const figures = availabilityFigures(await api.getAvailability(id, from));
-    if (figures) model.setAvailability(id, figures);
+    const from = await api.getFirstFixTime(id, hour);
+    if (!from) return;
+    const answer = await api.getAvailability(id, from);
+    const figures = availabilityFigures(answer);
+    if (figures)
+      model.setAvailability(id, {...figures, from: answer.from, window_s: answer.window_s});
   }));
 }
 
@@ -358,7 +363,7 @@ setInterval(pollAvailability, 30000);
 setInterval(pollMetrics, 5000);
 setInterval(() => model.stations.forEach((s) => refreshStation(s.id)), 15000);
 // For diagnostics from the browser console and for tests/browser/render_bench.mjs.
-window.gyrorts = Object.freeze({model, plan, streams});
+window.gyrorts = Object.freeze({model, plan, streams, pollAvailability});
 pollHealth();
 load().then(pollMetrics);
 requestAnimationFrame(frame);

@@ -2,14 +2,7 @@
 // command buttons), the target cards (fused track, availability) and the event log.
 
 import * as api from './api.js';
-import {
-  CALIBRATION_STATES,
-  DESCRIPTIONS,
-  DESTRUCTIVE,
-  humanState,
-  stateClass,
-  validCommands,
-} from './commands.js';
+import {CALIBRATION_STATES, DESCRIPTIONS, DESTRUCTIVE, humanState, stateClass, validCommands,} from './commands.js';
 import {clock, coord, duration, el, fixed, mm} from './format.js';
 
 function row(dl, name, key) {
@@ -153,7 +146,7 @@ export class StationCard {
         `calibrating: ${c.done} of ${c.runs} north seeks (by ${c.by})` :
         su ? `constant ${fixed(su.gyro_constant_arcsec, 2)}″ (${
                  su.gyro_calibration ? `calibration ${su.gyro_calibration}` : 'configured'})` :
-             '—';
+                                       '—';
     const key = `${role}|${s.state}|${s.busy}`;
     if (key === this.calibrationKey) return;
     this.calibrationKey = key;
@@ -169,20 +162,23 @@ export class StationCard {
         'aria-label': 'north seeks',
         'data-role': 'calibration-runs',
       });
-      const start = el('button', {
-        type: 'button',
-        class: 'cmd',
-        'data-command': 'calibrate_gyro',
-        disabled: s.busy,
-        title: 'Determine the gyro constant from north seeks on this set-up (free station on two ' +
-            'control points or more) → calibrating gyro',
-      },
-                       'calibrate gyro');
+      const start =
+          el('button', {
+            type: 'button',
+            class: 'cmd',
+            'data-command': 'calibrate_gyro',
+            disabled: s.busy,
+            title:
+                'Determine the gyro constant from north seeks on this set-up (free station on two ' +
+                'control points or more) → calibrating gyro',
+          },
+             'calibrate gyro');
       start.addEventListener('click', () => this.startCalibration(Number(runs.value)));
       this.calibrationControls.append(runs, start);
     }
-    const list = el('button', {type: 'button', class: 'cmd quiet', 'data-command': 'calibrations'},
-                    'calibrations');
+    const list =
+        el('button', {type: 'button', class: 'cmd quiet', 'data-command': 'calibrations'},
+           'calibrations');
     list.addEventListener('click', () => this.showCalibrations());
     this.calibrationControls.appendChild(list);
   }
@@ -207,14 +203,16 @@ export class StationCard {
     }
     const rows = list.slice(-5).reverse().map((c) => {
       const test = c.outlier_test?.passed ? '' : ` · run ${c.outlier_test?.suspect_run} suspect`;
-      const line = el('div', {class: 'calibration-row', 'data-calibration': String(c.id)},
-                      `#${c.id} ${fixed(c.gyro_constant_arcsec, 2)}″ ± ${
-                          fixed(c.sigma_mean_arcsec, 2)}″ (${c.runs} runs)${test} `);
+      const line =
+          el('div', {class: 'calibration-row', 'data-calibration': String(c.id)},
+             `#${c.id} ${fixed(c.gyro_constant_arcsec, 2)}″ ± ${fixed(c.sigma_mean_arcsec, 2)}″ (${
+                 c.runs} runs)${test} `);
       if (c.accepted) {
         line.appendChild(el('span', {class: 'ok'}, `accepted by ${c.accepted_by}`));
       } else {
-        const b = el('button', {type: 'button', class: 'cmd', 'data-command': 'accept_calibration'},
-                     'accept');
+        const b =
+            el('button', {type: 'button', class: 'cmd', 'data-command': 'accept_calibration'},
+               'accept');
         b.addEventListener('click', async () => {
           try {
             await api.acceptCalibration(this.id, c.id);
@@ -340,7 +338,8 @@ export class TargetCard {
     this.availability.appendChild(el('h3', {}, 'Availability'));
     this.availabilityRows = el('dl', {class: 'kv'});
     this.availability.appendChild(this.availabilityRows);
-    this.availability.appendChild(el('p', {class: 'hint'}, 'time with a fix of σh ≤ 1 cm'));
+    this.availabilityHint = el('p', {class: 'hint'}, 'time with a fix of σh ≤ 1 cm');
+    this.availability.appendChild(this.availabilityHint);
     this.node.appendChild(this.availability);
   }
 
@@ -390,6 +389,12 @@ export class TargetCard {
     add('fused', 'fused', figures.fused);
     for (const [id, a] of Object.entries(figures.stations ?? {})) add(id, id, a);
     this.availabilityRows.replaceChildren(...rows);
+    // The window the service judged (the last hour, or since the first fix of it).
+    if (figures.from) this.availability.dataset.from = figures.from;
+    const minutes = Number(figures.window_s) / 60;
+    this.availabilityHint.textContent = Number.isFinite(minutes) ?
+        `time with a fix of σh ≤ 1 cm over the last ${fixed(minutes, minutes < 10 ? 1 : 0)} min` :
+        'time with a fix of σh ≤ 1 cm';
   }
 }
 
