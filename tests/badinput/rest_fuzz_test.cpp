@@ -149,10 +149,12 @@ fuzz_request next_request(request_generator& g, const json& control_points, cons
   return r;
 }
 
-// What an operator defines of the targets: everything but the corridor's live part (its anchor
-// and offset follow the station's set-ups, so they change while the fuzz runs).
+// What an operator defines of the targets: everything but the corridor's live part (`region`,
+// the corridor now, and the corridor's anchor and offset follow the station's set-ups, so they
+// change while the fuzz runs; `corridor.reference` is the definition).
 json defined_part(json targets) {
   for (auto& t : targets) {
+    t.erase("region");
     if (!t.contains("corridor")) continue;
     for (const char* live : {"anchor", "anchored", "offset"}) t["corridor"].erase(live);
   }

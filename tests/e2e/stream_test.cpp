@@ -60,7 +60,12 @@ TEST(E2EStream, TwoStationsOneFaultedTheOtherUnaffected) {
   const auto a_resumed = fixes_of(ws.messages(), a);
   EXPECT_GT(a_resumed.back()["setup"].get<int>(), a_resumed.front()["setup"].get<int>())
       << "station a should set up again after losing its link";
-  EXPECT_EQ(states_of(ws.messages(), b).size(), b_states_before) << "station b changed state";
+  // b's state never changed (a consistency alert naming b and a, which tracked the same target, is
+  // a message in b's unchanged state, not a change of it).
+  const auto b_states = states_of(ws.messages(), b);
+  EXPECT_TRUE(std::all_of(b_states.begin() + static_cast<std::ptrdiff_t>(b_states_before),
+                          b_states.end(), [](const auto& s) { return s == "tracking"; }))
+      << "station b changed state";
   const auto b_fixes = fixes_of(ws.messages(), b);
   ASSERT_GT(b_fixes.size(), b_before + 20);
   const auto b_seqs = seqs_of(b_fixes);
