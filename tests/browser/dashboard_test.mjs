@@ -3,51 +3,16 @@
 // commands, a refused command's 409 message, a reload resuming the trail, a screenshot.
 // Usage: node dashboard_test.mjs --gyrorts BIN --sim BIN --source DIR --out DIR
 
-import {mkdirSync, mkdtempSync, rmSync, statSync} from 'node:fs';
-import {join, resolve} from 'node:path';
-import {parseArgs} from 'node:util';
+import {statSync} from 'node:fs';
+import {join} from 'node:path';
 
-import {call, startSystem, stopAll, until} from './harness.mjs';
-
-const {values: args} = parseArgs({
-  options: {
-    gyrorts: {type: 'string', default: process.env.GYRORTS_BIN},
-    sim: {type: 'string', default: process.env.GYRORTS_SIM_BIN},
-    source: {type: 'string', default: resolve(import.meta.dirname, '../..')},
-    out: {type: 'string', default: process.env.GYRORTS_BROWSER_OUT ?? process.cwd()},
-    chromium: {type: 'string', default: process.env.GYRORTS_CHROMIUM ?? '/usr/bin/chromium'},
-  },
-});
-if (!args.gyrorts || !args.sim) {
-  console.error(
-      'usage: node dashboard_test.mjs --gyrorts BIN --sim BIN [--source DIR] [--out DIR]');
-  process.exit(2);
-}
-
-let chromium;
-try {
-  ({chromium} = await import('playwright-core'));
-} catch {
-  console.error(
-      'playwright-core is not installed: run scripts/bootstrap (npm ci in tests/browser)');
-  process.exit(1);
-}
+import {browserRun} from './browser_run.mjs';
+import {call, startSystem, until} from './harness.mjs';
 
 const OPERATOR = 'demo-operator';
 const STATION = 'rts-1';
-const started = Date.now();
-const results = [];
-const overall = setTimeout(() => {
-  // Below ctest's TIMEOUT, so the children are stopped by us, not left behind.
-  console.error('dashboard_test: overall time limit (240 s) reached');
-  stopAll(1000).finally(() => process.exit(1));
-}, 240000);
-
-function check(name, ok, detail = '') {
-  results.push({name, ok});
-  console.log(`${ok ? 'ok' : 'FAIL'} - ${name}${detail ? `: ${detail}` : ''}`);
-  if (!ok) throw new Error(`check failed: ${name}${detail ? ` (${detail})` : ''}`);
-}
+const run = await browserRun('dashboard_test', 240000);
+const {args, check} = run;
 
 const card = (page) => page.locator(`.station-card[data-station="${STATION}"]`);
 const badgeState = (page) => card(page).locator('[data-role="state"]').getAttribute('data-state');
@@ -63,11 +28,7 @@ const trail = (page) => page.evaluate(() => {
   };
 });
 
-mkdirSync(args.out, {recursive: true});
-const profile = mkdtempSync(join(args.out, 'chromium-profile-'));
 let system;
-let context;
-let status = 0;
 try {
   system = await startSystem({
     gyrorts: args.gyrorts,
@@ -79,16 +40,7 @@ try {
   });
   console.log(`service at ${system.base}, simulator control at ${system.simControl}`);
 
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: args.chromium,
-    headless: true,
-    args: [
-      '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'
-    ],
-    viewport: {width: 1500, height: 900},
-  });
-  const page = context.pages()[0] ?? (await context.newPage());
+  const page = await run.launch();
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
 
@@ -208,7 +160,7 @@ try {
 
   // 6. A refused command shows the server's 409 message. A second page whose stream loses the
   // state messages keeps showing set_up while the station moves on (search_target over REST).
-  const stale = await context.newPage();
+  const stale = await run.context.newPage();
   await stale.routeWebSocket(/\/api\/v1\/stream/, (ws) => {
     const upstream = ws.connectToServer();
     upstream.onMessage((m) => {
@@ -243,7 +195,7 @@ try {
 
   // 7. A first visit whose trail reaches back to the station's first fix replays seq 1 as well
   // (the stream's since=0 replays from the first fix; only a stream without since is live only).
-  const whole = await context.newPage();
+  const whole = await run.context.newPage();
   whole.on('pageerror', (e) => pageErrors.push(e.message));
   await whole.goto(`${system.base}/?access_token=${OPERATOR}&trail=240&trail_points=50000`);
   await whole.waitForSelector('body[data-ready="true"]', {timeout: 30000});
@@ -269,37 +221,26 @@ try {
     const s = (await call(system.base, 'GET', `/api/v1/stations/${STATION}`, OPERATOR)).body;
     return s.state === 'tracking' ? s : null;
   }, {timeoutMs: 60000, everyMs: 250});
-  const advanced = await fetch(`${system.simControl}/station/advance`, {method: 'POST', body: '{}'});
+  const advanced =
+      await fetch(`${system.simControl}/station/advance`, {method: 'POST', body: '{}'});
   check('the simulator advances the support', advanced.status === 200, String(advanced.status));
   const movedRegion = await until('the corridor moved in GET /targets', async () => {
     const t = (await call(system.base, 'GET', '/api/v1/targets', OPERATOR)).body.targets[0];
     return Math.abs(t.region.from_northing - drawnBefore) > 0.1 ? t.region : null;
   }, {timeoutMs: 90000, everyMs: 500});
-  await until('the page drawing the moved corridor', async () =>
-    Math.abs(Number(await corridor.getAttribute('data-from-northing')) - movedRegion.from_northing) <
-        1e-6, {timeoutMs: 15000});
-  check('the dashboard draws the moved corridor', true,
-        `from_northing ${drawnBefore.toFixed(3)} -> ${movedRegion.from_northing.toFixed(3)}`);
+  await until(
+      'the page drawing the moved corridor',
+      async () => Math.abs(
+                      Number(await corridor.getAttribute('data-from-northing')) -
+                      movedRegion.from_northing) < 1e-6,
+      {timeoutMs: 15000});
+  check(
+      'the dashboard draws the moved corridor', true,
+      `from_northing ${drawnBefore.toFixed(3)} -> ${movedRegion.from_northing.toFixed(3)}`);
 
   check('no script errors on the page', pageErrors.length === 0, pageErrors.join('; '));
 } catch (e) {
-  status = 1;
-  console.error(`dashboard_test: ${e.stack ?? e.message}`);
-  if (system) console.error(`service stderr (tail):\n${system.service.stderr().slice(-2000)}`);
+  run.failed(e, system);
 } finally {
-  clearTimeout(overall);
-  if (context) await context.close().catch(() => {});
-  // How they ended (SIGTERM: both exit 0; a sanitizer report would make it non-zero).
-  console.log(`stopped: ${JSON.stringify(await stopAll())}`);
-  rmSync(profile, {recursive: true, force: true});
-  if (system && status === 0)
-    system.cleanup();
-  else if (system)
-    console.error(`logs kept in ${system.work}`);
+  await run.finish(system);
 }
-const passed = results.filter((r) => r.ok).length;
-// An error outside a check (a timeout, a crash) counts as one more failure.
-const failed = results.length - passed + (status && passed === results.length ? 1 : 0);
-console.log(`dashboard_test: ${((Date.now() - started) / 1000).toFixed(1)} s`);
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(status);

@@ -3,34 +3,11 @@
 // of sight and trails, the fused track against the simulator's truth, and one station losing it.
 // Usage: node face_test.mjs --gyrorts BIN --sim BIN --source DIR --out DIR
 
-import {mkdirSync, mkdtempSync, rmSync, statSync} from 'node:fs';
-import {join, resolve} from 'node:path';
-import {parseArgs} from 'node:util';
+import {statSync} from 'node:fs';
+import {join} from 'node:path';
 
-import {call, startSystem, stopAll, until} from './harness.mjs';
-
-const {values: args} = parseArgs({
-  options: {
-    gyrorts: {type: 'string', default: process.env.GYRORTS_BIN},
-    sim: {type: 'string', default: process.env.GYRORTS_SIM_BIN},
-    source: {type: 'string', default: resolve(import.meta.dirname, '../..')},
-    out: {type: 'string', default: process.env.GYRORTS_BROWSER_OUT ?? process.cwd()},
-    chromium: {type: 'string', default: process.env.GYRORTS_CHROMIUM ?? '/usr/bin/chromium'},
-  },
-});
-if (!args.gyrorts || !args.sim) {
-  console.error('usage: node face_test.mjs --gyrorts BIN --sim BIN [--source DIR] [--out DIR]');
-  process.exit(2);
-}
-
-let chromium;
-try {
-  ({chromium} = await import('playwright-core'));
-} catch {
-  console.error(
-      'playwright-core is not installed: run scripts/bootstrap (npm ci in tests/browser)');
-  process.exit(1);
-}
+import {browserRun} from './browser_run.mjs';
+import {call, startSystem, until} from './harness.mjs';
 
 const TOKEN = 'demo-operator';
 const STATIONS = ['face-1', 'face-2'];  // config/face-300m-two-stations.json's station ids
@@ -41,20 +18,8 @@ if (!DB_URL) {
   process.exit(1);
 }
 const TOLERANCE_M = 0.03;  // fused marker against the truth, horizontally
-const LIMIT_MS = 150000;
-const started = Date.now();
-const results = [];
-const overall = setTimeout(() => {
-  console.error(`face_test: overall time limit (${LIMIT_MS / 1000} s) reached`);
-  stopAll(1000).finally(() => process.exit(1));
-}, LIMIT_MS);
-
-function check(name, ok, detail = '') {
-  results.push({name, ok});
-  console.log(`${ok ? 'ok' : 'FAIL'} - ${name}${detail ? `: ${detail}` : ''}`);
-  if (!ok) throw new Error(`check failed: ${name}${detail ? ` (${detail})` : ''}`);
-}
-const seconds = () => `${((Date.now() - started) / 1000).toFixed(1)} s`;
+const run = await browserRun('face_test', 150000);
+const {args, check} = run;
 
 // What the plan draws, read from its data attributes.
 const drawn = (page) => page.evaluate(() => {
@@ -88,11 +53,7 @@ const drawn = (page) => page.evaluate(() => {
   };
 });
 
-mkdirSync(args.out, {recursive: true});
-const profile = mkdtempSync(join(args.out, 'chromium-profile-'));
 let system;
-let context;
-let status = 0;
 try {
   system = await startSystem({
     gyrorts: args.gyrorts,
@@ -119,16 +80,7 @@ try {
       (await call(system.base, 'GET', '/api/v1/stations', TOKEN)).body.stations.map((s) => s.id);
   check('the service runs both stations', STATIONS.every((id) => ids.includes(id)), ids.join(' '));
 
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: args.chromium,
-    headless: true,
-    args: [
-      '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'
-    ],
-    viewport: {width: 1500, height: 900},
-  });
-  const page = context.pages()[0] ?? (await context.newPage());
+  const page = await run.launch();
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
   await page.goto(`${system.base}/?access_token=${TOKEN}`);
@@ -140,7 +92,7 @@ try {
         async (id) => (await call(system.base, 'GET', `/api/v1/stations/${id}`, TOKEN)).body));
     return states.every((s) => s.state === 'tracking' && s.target === TARGET);
   }, {timeoutMs: 90000, everyMs: 250});
-  console.log(`both stations tracking after ${seconds()}`);
+  console.log(`both stations tracking after ${run.seconds()}`);
   const both = await until('two glyphs and two lines of sight on the page', async () => {
     const d = await drawn(page);
     const tracking = d.sights.filter((l) => l.state === 'tracking').map((l) => l.station);
@@ -240,7 +192,7 @@ try {
     return state === 'target_lost' && line?.state === 'target_lost' ? line : null;
   }, {timeoutMs: 90000, everyMs: 250});
   check('a lost station\'s line of sight is drawn as lost', lost.lost, JSON.stringify(lost));
-  console.log(`face-2 lost the shearer after ${seconds()}`);
+  console.log(`face-2 lost the shearer after ${run.seconds()}`);
 
   const other = (await drawn(page)).sights.find((l) => l.station === 'face-1');
   check('the other station\'s line of sight is not', other && !other.lost, JSON.stringify(other));
@@ -287,21 +239,7 @@ try {
 
   check('no script errors on the page', pageErrors.length === 0, pageErrors.join('; '));
 } catch (e) {
-  status = 1;
-  console.error(`face_test: ${e.stack ?? e.message}`);
-  if (system) console.error(`service stderr (tail):\n${system.service.stderr().slice(-2000)}`);
+  run.failed(e, system);
 } finally {
-  clearTimeout(overall);
-  if (context) await context.close().catch(() => {});
-  console.log(`stopped: ${JSON.stringify(await stopAll())}`);
-  rmSync(profile, {recursive: true, force: true});
-  if (system && status === 0)
-    system.cleanup();
-  else if (system)
-    console.error(`logs kept in ${system.work}`);
+  await run.finish(system);
 }
-const passed = results.filter((r) => r.ok).length;
-const failed = results.length - passed + (status && passed === results.length ? 1 : 0);
-console.log(`face_test: ${seconds()}`);
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(status);
