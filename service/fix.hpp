@@ -2,12 +2,14 @@
 // store).
 #pragma once
 
+#include "geo/polar.hpp"
 #include "geo/types.hpp"
 
 #include <array>
 #include <chrono>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 
 namespace gyrorts::service {
@@ -44,6 +46,10 @@ struct fix {
   geo::grid_point position;            // northing, easting, height
   geodetic_position geodetic;          // the same point as latitude, longitude, ellipsoidal height
   std::array<double, 9> covariance{};  // 3x3 row-major in (northing, easting, height), m^2
+  // The sight's own part of it (the rest is the set-up's error, common to every fix of the set-up).
+  std::array<double, 9> observation_covariance{};
+  // The set-up it was computed from (mark, omega, their covariance); null when not known.
+  std::shared_ptr<const geo::station_setup> setup;
   std::array<double, 3> velocity{};    // Kalman velocity (northing, easting, height), m/s
   geo::grid_point smoothed;            // Kalman position
   std::uint32_t quality = quality_ok;

@@ -299,6 +299,10 @@ fusion_config parse_fusion(const field_reader& r) {
   p.reorder_window = r.number("reorder_window_s", p.reorder_window, 0.0, 10.0);
   p.station_timeout = r.number("station_timeout_s", p.station_timeout, 0.1, 600.0);
   p.max_gap = r.number("max_gap_s", p.max_gap, 0.1, 3600.0);
+  const auto setup_errors = r.string("setup_errors", "estimated");
+  if (setup_errors != "estimated" && setup_errors != "independent")
+    throw config_error(r.key_of("setup_errors"), "must be \"estimated\" or \"independent\"");
+  p.estimate_setup_errors = setup_errors == "estimated";
   if (r.has("consistency")) {
     const auto c = r.object("consistency");
     auto& k = p.consistency;

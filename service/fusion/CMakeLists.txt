@@ -3,5 +3,6 @@ target_sources(gyrorts_service PRIVATE
   consistency.cpp
   fused_json.cpp
   fused_tracks.cpp
+  setup_error_filter.cpp
   target_fusion.cpp
 )

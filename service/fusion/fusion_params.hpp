@@ -18,6 +18,9 @@ struct fusion_params {
   double reorder_window = 0.3;  // s: a fix waits at most this long for other stations' earlier ones
   double station_timeout = 2.0;  // s without a fix: the station no longer contributes
   double max_gap = 10.0;         // s without any fix: the track starts again on the next
+  // Each station's set-up error a state of the filter (true), or each fix's full covariance its
+  // own noise (false: the set-up's error taken as independent from fix to fix).
+  bool estimate_setup_errors = true;
   consistency_params consistency;
 };
 

@@ -34,8 +34,17 @@ station_fix station_fix_of(const fix& f) {
   s.t = f.measured_at;
   s.position = {f.position.northing, f.position.easting, f.position.height};
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
+    for (int c = 0; c < 3; ++c) {
       s.covariance(r, c) = f.covariance[static_cast<std::size_t>(3 * r + c)];
+      s.observation_covariance(r, c) = f.observation_covariance[static_cast<std::size_t>(3 * r + c)];
+    }
+  if (f.setup) {
+    setup_prior p;
+    p.id = f.setup_id;
+    p.station = {f.setup->station.northing, f.setup->station.easting, f.setup->station.height};
+    p.covariance = f.setup->covariance;
+    s.setup = p;
+  }
   return s;
 }
 
@@ -43,7 +52,7 @@ target_fusion::target_fusion(std::string target, const fusion_params& params)
     : target_(std::move(target)),
       params_(params),
       filter_([&] {
-        geo::kalman_params k;
+        setup_error_filter_params k;
         k.process_noise = params.process_noise;
         return k;
       }()),
@@ -55,7 +64,9 @@ double target_fusion::seconds(clock::time_point t) const {
 
 fusion_output target_fusion::add(const station_fix& f) {
   fusion_output out;
-  if (!f.position.allFinite() || !positive_definite(f.covariance)) {
+  if (!f.position.allFinite() || !positive_definite(f.covariance) ||
+      (f.setup && (!f.setup->station.allFinite() || !f.setup->covariance.allFinite() ||
+                   !positive_definite(f.observation_covariance)))) {
     ++counters_.invalid;
     return out;
   }
@@ -111,7 +122,7 @@ void target_fusion::release(const station_fix& f, fusion_output& out) {
   have_released_ = true;
   last_released_ = std::max(last_released_, f.t);
   const double t = seconds(f.t);
-  if (filter_.initialised() && t - filter_.state().t > params_.max_gap) {
+  if (filter_.initialised() && t - filter_.t() > params_.max_gap) {
     filter_.reset();
     last_taken_.clear();
     ++counters_.restarts;
@@ -120,13 +131,13 @@ void target_fusion::release(const station_fix& f, fusion_output& out) {
   // The consistency check: this fix against each other station's last one near its epoch, moved
   // to this epoch with the track's velocity.
   if (filter_.initialised()) {
-    const auto& s = filter_.state();
-    const Eigen::Matrix3d velocity_cov = s.covariance.bottomRightCorner<3, 3>();
+    const Eigen::Vector3d velocity = filter_.velocity();
+    const Eigen::Matrix3d velocity_cov = filter_.velocity_covariance();
     for (const auto& [station, other] : last_released_by_) {
       if (station == f.station) continue;
       const double dt = t - seconds(other.t);
       if (std::abs(dt) > params_.consistency.pair_window) continue;
-      const Eigen::Vector3d moved = other.position + s.velocity * dt;
+      const Eigen::Vector3d moved = other.position + velocity * dt;
       const Eigen::Matrix3d cov = other.covariance + dt * dt * velocity_cov;
       const auto c = compare(f.position, f.covariance, moved, cov, params_.consistency.threshold);
       if (!c) continue;
@@ -138,9 +149,16 @@ void target_fusion::release(const station_fix& f, fusion_output& out) {
   }
   last_released_by_.insert_or_assign(f.station, f);
 
+  filter_measurement m;
+  m.station = f.station;
+  m.t = t;
+  m.position = f.position;
+  m.covariance = f.covariance;
+  m.observation_covariance = f.observation_covariance;
+  if (params_.estimate_setup_errors) m.setup = f.setup;
   geo::update_result r;
   try {
-    r = filter_.update(t, {f.position.x(), f.position.y(), f.position.z()}, f.covariance);
+    r = filter_.update(m);
   } catch (const std::invalid_argument&) {
     ++counters_.invalid;
     return;
@@ -152,14 +170,13 @@ void target_fusion::release(const station_fix& f, fusion_output& out) {
   ++counters_.taken;
   last_taken_.insert_or_assign(f.station, f.t);
 
-  const auto& s = filter_.state();
   fused_fix fused;
   fused.target = target_;
   fused.seq = ++seq_;
   fused.t = f.t;
-  fused.position = {s.position.northing, s.position.easting, s.position.height};
-  fused.covariance = s.covariance.topLeftCorner<3, 3>();
-  fused.velocity = s.velocity;
+  fused.position = filter_.position();
+  fused.covariance = filter_.position_covariance();
+  fused.velocity = filter_.velocity();
   const auto timeout = std::chrono::duration_cast<clock::duration>(
       std::chrono::duration<double>(params_.station_timeout));
   for (const auto& [station, at] : last_taken_)

@@ -1,28 +1,33 @@
 // target_fusion.hpp: one track of a target from every station's fixes (a constant-velocity Kalman
-// filter fed in epoch order), with the stations' pairwise consistency check.
+// filter with each station's set-up error as a state, fed in epoch order), with the stations'
+// pairwise consistency check.
 #pragma once
 
-#include "geo/kalman.hpp"
 #include "service/fix.hpp"
 #include "service/fusion/consistency.hpp"
 #include "service/fusion/fusion_params.hpp"
+#include "service/fusion/setup_error_filter.hpp"
 
 #include <Eigen/Core>
 
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace gyrorts::service::fusion {
 
-// One station's fix as the fusion takes it: epoch, position and its covariance (grid, m, m^2).
+// One station's fix as the fusion takes it: epoch, position and its covariance (grid, m, m^2),
+// and, when known, the set-up it was computed from with the sight's own part of the covariance.
 struct station_fix {
   std::string station;
   clock::time_point t;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // northing, easting, height
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d observation_covariance = Eigen::Matrix3d::Zero();
+  std::optional<setup_prior> setup;
 };
 
 // The fused track after one update.
@@ -68,6 +73,10 @@ class target_fusion {
   fusion_output flush(clock::time_point now);
 
   const fusion_counters& counters() const { return counters_; }
+  // A station's set-up error as the track estimates it (none before its first fix with a set-up).
+  std::optional<setup_error_filter::setup_error> setup_error_of(const std::string& station) const {
+    return filter_.setup_error_of(station);
+  }
   const std::string& target() const { return target_; }
   std::int64_t last_seq() const { return seq_; }
 
@@ -78,7 +87,7 @@ class target_fusion {
 
   std::string target_;
   fusion_params params_;
-  geo::cv_kalman filter_;
+  setup_error_filter filter_;
   bool have_origin_ = false;
   clock::time_point origin_;         // epochs are seconds from here inside the filter
   std::deque<station_fix> pending_;  // sorted by epoch

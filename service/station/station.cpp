@@ -250,6 +250,7 @@ void station::enter(station_state next, std::string reason) {
 
 void station::forget_setup() {
   setup_.reset();
+  published_setup_.reset();
   sights_.clear();
   next_control_point_ = 0;
   omega_gyro_.reset();

@@ -254,6 +254,7 @@ class station : public std::enable_shared_from_this<station> {
   std::optional<geo::polar_observation> found_sight_;
   std::optional<verdict> found_verdict_;
   std::optional<geo::station_setup> setup_;
+  std::shared_ptr<const geo::station_setup> published_setup_;  // setup_, as its fixes carry it
   std::map<std::string, geo::cv_kalman> filters_;
   std::int64_t next_seq_;
   std::int64_t next_setup_id_;

@@ -464,6 +464,7 @@ asio::awaitable<void> station::register_job(std::uint64_t g) {
 void station::finish_setup(const geo::station_setup& setup, std::string method,
                            std::string residuals, double sigma0, std::string quality) {
   setup_ = setup;
+  published_setup_ = std::make_shared<const geo::station_setup>(setup);
   if (!omega_gyro_) ++setups_without_gyro_;
   omega_prior_ = setup.omega;  // where the next set-up without a gyro looks first
   sweep_from_.reset();

@@ -269,8 +269,12 @@ void station::publish_fix(const drivers::measurement& m, const target_config& ta
   f.position = pf.position;
   f.geodetic = site_.geodetic_of(pf.position);
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
+    for (int c = 0; c < 3; ++c) {
       f.covariance[static_cast<std::size_t>(r * 3 + c)] = pf.covariance(r, c);
+      f.observation_covariance[static_cast<std::size_t>(r * 3 + c)] =
+          pf.observation_covariance(r, c);
+    }
+  f.setup = published_setup_;
   if (m.warning) f.quality |= quality_rc_warning;
   auto it = filters_.find(target.id);
   if (it == filters_.end()) {

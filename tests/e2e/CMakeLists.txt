@@ -21,6 +21,8 @@ function(e2e_add_test name)
     GYRORTS_E2E_SERVE_BIN="$<TARGET_FILE:gyrorts>"
     GYRORTS_E2E_SIM_BIN="$<TARGET_FILE:gyrorts-sim>")
   add_dependencies(${name} gyrorts gyrorts-sim)
+  # The container test runs the programs with the longest time limit first.
+  set_target_properties(${name} PROPERTIES GYRORTS_E2E_TIMEOUT ${T_TIMEOUT})
   set(props LABELS integration TIMEOUT ${T_TIMEOUT} COST 60)
   if(T_ALONE)
     list(APPEND props RUN_SERIAL TRUE)
@@ -50,6 +52,6 @@ e2e_add_test(e2e_calibration_tests TIMEOUT 480 SOURCES calibration_test.cpp)
 # The whole face: one simulator of two stations, both tracking the one shearer.
 e2e_add_test(e2e_whole_face_tests TIMEOUT 420 SOURCES whole_face_test.cpp)
 # Availability on the whole face: the shearer passes a leg hiding it from one station.
-e2e_add_test(e2e_availability_tests TIMEOUT 360 SOURCES availability_test.cpp)
+e2e_add_test(e2e_availability_tests TIMEOUT 600 SOURCES availability_test.cpp)
 # Set up again after an advance: both stations at the gyro's real duration (5.5 to 7.5 min).
 e2e_add_test(e2e_resetup_tests TIMEOUT 600 SOURCES resetup_test.cpp)

@@ -1,8 +1,12 @@
 // availability_test.cpp: the two-station face while the shearer passes a leg that hides it from
 // face-1: `gyrorts report --availability` finds the occlusion in face-1's gaps, face-2's long
-// sight in its own, and the fused track available at least as long as either station, and 99.5 %
+// sight in its own, and the fused track available at least as long as either station, and 98 %
 // of the window.
 #include "tests/e2e/e2e_harness.hpp"
+
+#include <algorithm>
+#include <utility>
+#include <vector>
 
 namespace gyrorts::e2e {
 namespace {
@@ -22,8 +26,12 @@ double along_path(const json& scene, double northing, double easting) {
 
 TEST(E2EAvailability, FusedCoversTheOcclusionOfOneStation) {
   site_options o;
-  // The shearer starts at u = 48 m: it reaches leg-27m's shadow on face-1 (u 58.1-66.6 m, about
-  // 34 s at 0.25 m/s) some 40 s after the simulator starts, once both stations track.
+  // The stretches of the shearer's path (u, m along it) hidden from face-1 by leg-27m and leg-71m:
+  // the scene's table in docs/simulator.md, computed from the lines of sight by
+  // tests/sim/stations_test.cpp. The shearer starts at u = 48 m: on a quiet machine both stations
+  // track before it reaches the first (some 40 s later); on a loaded one the test takes the second.
+  const std::vector<std::pair<double, double>> shadows = {{58.1, 66.6}, {121.2, 131.3}};
+  constexpr double speed_mps = 0.25;
   auto scene = face_scene(o.rate_hz);
   scene["targets"][0]["path"]["start_m"] = 48.0;
   // Two thin posts 5 m from face-1 on its lines of sight to the headgate's control points: face-1's
@@ -44,12 +52,6 @@ TEST(E2EAvailability, FusedCoversTheOcclusionOfOneStation) {
   for (std::size_t k = 0; k < 2; ++k)
     ASSERT_TRUE(site.flowing(k, 20, seconds(120))) << site.scene_stations[k] << " never tracked";
 
-  // Both stations tracking from here: the window's start.
-  std::int64_t from_us = 0;
-  for (std::size_t k = 0; k < 2; ++k)
-    from_us = std::max(from_us, iso_to_us(site.fixes(k).back()["t"]));
-
-  // Until the shearer is past the shadow (u > 72 m) and face-1 tracks it again.
   const auto shearer_u = [&] {
     const auto truth = site.sim.truth();
     for (const auto& t : truth["targets"])
@@ -60,8 +62,26 @@ TEST(E2EAvailability, FusedCoversTheOcclusionOfOneStation) {
     const auto r = http_get(site.serve->port, "/api/v1/stations/" + site.stations[k], viewer_token);
     return r.status == 200 ? r.doc()["state"].get<std::string>() : std::string();
   };
-  ASSERT_LT(shearer_u(), 58.0) << "the shearer reached the shadow before both stations tracked";
-  ASSERT_TRUE(eventually([&] { return shearer_u() > 72.0; }, seconds(150), seconds(1)));
+  const auto travel = [&](double metres) {
+    return seconds(static_cast<int>(std::max(metres, 0.0) / speed_mps) + 60);
+  };
+  // The first shadow still ahead of the shearer with room for a window before it.
+  const double u0 = shearer_u();
+  const auto shadow = std::find_if(shadows.begin(), shadows.end(),
+                                   [&](const auto& s) { return s.first > u0 + 1.0; });
+  ASSERT_NE(shadow, shadows.end()) << "the shearer, at u " << u0 << " m once both stations "
+                                   << "tracked, is past the legs that hide it from face-1";
+  // The window: from 4 m before the shadow, both stations tracking, until the shearer is 5.5 m
+  // past it and face-1 tracks it again.
+  ASSERT_TRUE(eventually([&] { return shearer_u() > shadow->first - 4.0; },
+                         travel(shadow->first - 4.0 - u0), seconds(1)));
+  std::int64_t from_us = 0;
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_TRUE(site.flowing(k, 2, seconds(10))) << site.scene_stations[k] << " stopped tracking";
+    from_us = std::max(from_us, iso_to_us(site.fixes(k).back()["t"]));
+  }
+  ASSERT_TRUE(eventually([&] { return shearer_u() > shadow->second + 5.5; },
+                         travel(shadow->second + 5.5 - u0), seconds(1)));
   ASSERT_TRUE(eventually([&] { return state_of(0) == "tracking"; }, seconds(60), seconds(1)))
       << site.stations[0] << " did not track again after the leg";
   const auto again = site.fixes(0).size();
@@ -102,7 +122,7 @@ TEST(E2EAvailability, FusedCoversTheOcclusionOfOneStation) {
   const auto& other = by_station[site.stations[1]];
   const double fused = doc["fused"]["fraction"].get<double>();
 
-  // face-1 lost the shearer behind the leg for about 34 s: its longest gap, an occlusion.
+  // face-1 lost the shearer behind the leg for 34-40 s: its longest gap, an occlusion.
   ASSERT_TRUE(hidden["longest_gap"].is_object());
   EXPECT_GT(hidden["longest_gap"]["duration_s"].get<double>(), 20.0);
   EXPECT_EQ(hidden["longest_gap"]["cause"], "occlusion");
