@@ -50,8 +50,8 @@ struct fix {
   std::array<double, 9> observation_covariance{};
   // The set-up it was computed from (mark, omega, their covariance); null when not known.
   std::shared_ptr<const geo::station_setup> setup;
-  std::array<double, 3> velocity{};    // Kalman velocity (northing, easting, height), m/s
-  geo::grid_point smoothed;            // Kalman position
+  std::array<double, 3> velocity{};  // Kalman velocity (northing, easting, height), m/s
+  geo::grid_point smoothed;          // Kalman position
   std::uint32_t quality = quality_ok;
 };
 

@@ -27,8 +27,7 @@ void symmetrise(Eigen::MatrixXd& p) {
 
 }  // namespace
 
-setup_error_filter::setup_error_filter(const setup_error_filter_params& params)
-    : params_(params) {}
+setup_error_filter::setup_error_filter(const setup_error_filter_params& params) : params_(params) {}
 
 void setup_error_filter::predict(double t) {
   const double dt = t - t_;

@@ -36,7 +36,8 @@ station_fix station_fix_of(const fix& f) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) {
       s.covariance(r, c) = f.covariance[static_cast<std::size_t>(3 * r + c)];
-      s.observation_covariance(r, c) = f.observation_covariance[static_cast<std::size_t>(3 * r + c)];
+      s.observation_covariance(r, c) =
+          f.observation_covariance[static_cast<std::size_t>(3 * r + c)];
     }
   if (f.setup) {
     setup_prior p;

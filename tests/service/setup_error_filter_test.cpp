@@ -1,7 +1,7 @@
-// setup_error_filter_test.cpp: the fused filter with the stations' set-up errors as states, on fixes
-// made by geo::compute_fix from set-ups whose errors are drawn from their own covariance: its first
-// covariance is the fix's, one station's set-up error is never averaged away, and two stations
-// seeing one moving prism estimate each other's orientation error.
+// setup_error_filter_test.cpp: the fused filter with the stations' set-up errors as states, on
+// fixes made by geo::compute_fix from set-ups whose errors are drawn from their own covariance: its
+// first covariance is the fix's, one station's set-up error is never averaged away, and two
+// stations seeing one moving prism estimate each other's orientation error.
 #include "service/fusion/setup_error_filter.hpp"
 
 #include "geo/angles.hpp"
@@ -79,9 +79,9 @@ filter_measurement sight(const simulated_station& s, const Eigen::Vector3d& targ
                          std::mt19937& rng, geo::polar_fix* fix_out = nullptr) {
   const double dn = target.x() - s.truth.station.northing;
   const double de = target.y() - s.truth.station.easting;
-  const auto sz = geo::slope_and_zenith_from_grid(std::hypot(dn, de),
-                                                  target.z() - s.truth.station.height,
-                                                  s.truth.instrument_height, 0.0, reduction);
+  const auto sz =
+      geo::slope_and_zenith_from_grid(std::hypot(dn, de), target.z() - s.truth.station.height,
+                                      s.truth.instrument_height, 0.0, reduction);
   const auto sigma = sight_sigma();
   std::normal_distribution<double> n(0.0, 1.0);
   geo::polar_observation obs{geo::normalize_2pi(std::atan2(de, dn) - s.truth.omega), sz.zenith,
@@ -130,8 +130,8 @@ TEST(SetupErrorFilter, TheFirstFixsCovarianceIsTheFixsOwn) {
 TEST(SetupErrorFilter, OneStationsSetUpErrorIsNotAveragedAway) {
   std::mt19937 rng(2);
   const double sigma_omega = geo::arcsec_to_rad(20.0);
-  auto a = make_station("a", tailgate, geo::deg_to_rad(217.3),
-                        setup_covariance(0.002, sigma_omega), rng);
+  auto a = make_station("a", tailgate, geo::deg_to_rad(217.3), setup_covariance(0.002, sigma_omega),
+                        rng);
   setup_error_filter_params params;
   params.process_noise = 1e-6;  // a target at rest
   setup_error_filter f(params);
@@ -264,7 +264,8 @@ TEST(SetupErrorFilter, AFixFarOutsideTheGateIsRejected) {
   auto a = make_station("a", tailgate, geo::deg_to_rad(217.3),
                         setup_covariance(0.002, geo::arcsec_to_rad(20.0)), rng);
   setup_error_filter f;
-  for (int i = 0; i < 20; ++i) ASSERT_TRUE(f.update(sight(a, on_path(100.0), 0.1 * i, rng)).accepted);
+  for (int i = 0; i < 20; ++i)
+    ASSERT_TRUE(f.update(sight(a, on_path(100.0), 0.1 * i, rng)).accepted);
   auto m = sight(a, on_path(100.0), 2.0, rng);
   m.position.x() += 0.5;
   const auto r = f.update(m);
