@@ -5,6 +5,7 @@
 #include "tests/e2e/e2e_harness.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <utility>
 #include <vector>
 
@@ -121,6 +122,10 @@ TEST(E2EAvailability, FusedCoversTheOcclusionOfOneStation) {
   const auto& hidden = by_station[site.stations[0]];
   const auto& other = by_station[site.stations[1]];
   const double fused = doc["fused"]["fraction"].get<double>();
+  std::printf("window %.1f s (u %.1f-%.1f m shadow): fused %.4f, %s %.4f, %s %.4f\n",
+              doc["window_s"].get<double>(), shadow->first, shadow->second, fused,
+              site.scene_stations[0].c_str(), hidden["fraction"].get<double>(),
+              site.scene_stations[1].c_str(), other["fraction"].get<double>());
 
   // face-1 lost the shearer behind the leg for 34-40 s: its longest gap, an occlusion.
   ASSERT_TRUE(hidden["longest_gap"].is_object());
