@@ -60,10 +60,24 @@ std::vector<search_attempt> plan_target_search(const search_inputs& in) {
       in.now_s - in.filter->state().t < prediction_max_age_s) {
     const auto p =
         in.filter->predicted_direction(setup, in.now_s, target.reflector_height, in.reduction);
-    attempts.push_back({p.hz, p.v,
-                        prediction_window(in.filter->state_at(in.now_s), setup.station,
-                                          in.reacquire_window, in.search_window),
-                        "prediction", std::nullopt});
+    const auto predicted = in.filter->state_at(in.now_s);
+    const double window =
+        prediction_window(predicted, setup.station, in.reacquire_window, in.search_window);
+    attempts.push_back({p.hz, p.v, window, "prediction", std::nullopt});
+    if (in.power_search) {
+      // The ATR search stops at the prism nearest the window's centre, which may be another one
+      // further along the same line of sight (a control point at the face's far end); and the
+      // prism may have moved across its path (the face advanced under a station that did not).
+      // So, next, a PowerSearch as wide as the corridor there, in the prediction's distance band.
+      const double major = geo::error_ellipse_of(predicted.covariance.topLeftCorner<2, 2>()).major;
+      const double distance = std::hypot(predicted.position.northing - setup.station.northing,
+                                         predicted.position.easting - setup.station.easting);
+      const double band = 3.0 * major + target.region.half_width;
+      attempts.push_back(
+          {p.hz, p.v, window + 2.0 * std::atan2(target.region.half_width, std::max(distance, 1.0)),
+           "prediction in its distance band",
+           std::pair{std::max(0.0, p.slope - band), p.slope + band}});
+    }
   }
   const geo::grid_point expected_position = target_expected_position(target);
   const auto expected = expect_sight(setup.station, in.instrument_height, expected_position,

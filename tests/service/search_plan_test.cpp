@@ -93,10 +93,11 @@ TEST(SearchPlan, ARecentPredictionIsSearchedFirst) {
   for (const double age : {0.5, 60.0, 179.0}) {
     s.in.now_s = 1000.0 + age;
     const auto plan = plan_target_search(s.in);
-    ASSERT_EQ(plan.size(), 3u) << age;
+    ASSERT_EQ(plan.size(), 4u) << age;
     EXPECT_EQ(plan[0].what, "prediction");
-    EXPECT_EQ(plan[1].what, "configured window");
-    EXPECT_EQ(plan[2].what, "corridor");
+    EXPECT_EQ(plan[1].what, "prediction in its distance band");
+    EXPECT_EQ(plan[2].what, "configured window");
+    EXPECT_EQ(plan[3].what, "corridor");
     // A single fix gives no velocity: the prediction stays where the prism was seen.
     EXPECT_NEAR(plan[0].hz, wrap(std::atan2(15.0, 20.0) - 30.0 * deg), 1e-9) << age;
     // Zenith angle over 25 m, height difference 99.2 - 101.5 (Earth curvature is < 1e-4 rad here).
@@ -105,6 +106,40 @@ TEST(SearchPlan, ARecentPredictionIsSearchedFirst) {
     EXPECT_LE(plan[0].window, 10.0 * deg + 1e-15) << age;
     EXPECT_FALSE(plan[0].range);
   }
+}
+
+// After the ATR search at the prediction, a PowerSearch there as wide as the corridor (2 m either
+// side, 25 m away) and within the prediction's distance band: it passes over a prism further along
+// the same line of sight (the far end's control point) and finds one moved across its path.
+TEST(SearchPlan, ThenAPowerSearchAtThePredictionInItsDistanceBand) {
+  scene s;
+  geo::cv_kalman filter;
+  filter.update(1000.0, {1020.0, 2015.0, 99.0}, Eigen::Matrix3d::Identity() * 1e-4);
+  s.in.filter = &filter;
+  s.in.now_s = 1000.5;
+  const auto plan = plan_target_search(s.in);
+  ASSERT_EQ(plan.size(), 4u);
+  const auto& band = plan[1];
+  EXPECT_EQ(band.what, "prediction in its distance band");
+  EXPECT_NEAR(band.hz, plan[0].hz, 1e-15);
+  EXPECT_NEAR(band.v, plan[0].v, 1e-15);
+  EXPECT_NEAR(band.window, plan[0].window + 2.0 * std::atan2(2.0, 25.0), 1e-12);
+  // 0.5 s after one fix of 1 cm with the filter's velocity sigma of 0.5 m/s and 0.05 m/s^2 of
+  // process noise: the horizontal sigma is sqrt(1e-4 + 0.25 dt^2 + 0.05^2 dt^4 / 4) per axis.
+  const double dt = 0.5;
+  const double major = std::sqrt(1e-4 + 0.25 * dt * dt + 0.0025 * dt * dt * dt * dt / 4.0);
+  // The slope distance over 25 m with the prism 2.3 m below the instrument (curvature and
+  // refraction change it by under 1e-4 m here).
+  const double slope = std::hypot(25.0, 2.3);
+  ASSERT_TRUE(band.range);
+  EXPECT_NEAR(band.range->first, slope - 3.0 * major - 2.0, 1e-3);
+  EXPECT_NEAR(band.range->second, slope + 3.0 * major + 2.0, 1e-3);
+  // Without PowerSearch there is no such search.
+  s.in.power_search = false;
+  const auto atr = plan_target_search(s.in);
+  EXPECT_TRUE(std::none_of(atr.begin(), atr.end(), [](const search_attempt& a) {
+    return a.what == "prediction in its distance band";
+  }));
 }
 
 TEST(SearchPlan, AnOldPredictionIsNotSearched) {
