@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 namespace gyrorts::test {
 namespace {
@@ -228,13 +229,17 @@ TEST(Station, AHiddenPrismIsLostSearchedAndGivenUpThenFoundWherePredicted) {
   ASSERT_TRUE(r.reach(st::target_lost)) << joined(r.transitions());
   EXPECT_TRUE(r.saw_transition("tracking", "searching_target"));
   EXPECT_TRUE(r.saw_transition("searching_target", "target_lost"));
-  // The three searches of the plan, in order, after the loss.
+  // The four searches of the plan, in order, after the loss: the ATR search at the prediction, the
+  // PowerSearch there in its distance band, the configured window, the corridor.
   const auto& calls = r.script->calls;
   const auto lost_at = std::find(calls.rbegin(), calls.rend(), "stop_tracking");
   ASSERT_NE(lost_at, calls.rend());
-  const std::vector<std::string> after(lost_at.base(), calls.end());
-  EXPECT_EQ(std::count(after.begin(), after.end(), "search"), 2) << joined(after);
-  EXPECT_EQ(std::count(after.begin(), after.end(), "power_search"), 1) << joined(after);
+  std::vector<std::string> searches;
+  std::copy_if(lost_at.base(), calls.end(), std::back_inserter(searches),
+               [](const std::string& c) { return c == "search" || c == "power_search"; });
+  EXPECT_EQ(searches,
+            (std::vector<std::string>{"search", "power_search", "search", "power_search"}))
+      << joined(searches);
 
   r.script->prism("face-1")->hidden = false;
   ASSERT_TRUE(r.command("search_target"));
