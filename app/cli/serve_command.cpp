@@ -538,9 +538,8 @@ int serve_command(std::span<char* const> args) {
   if (mqtt) mqtt->start();
   fusion.start(io.get_executor(), std::chrono::milliseconds(100));
   nodes.start();
-  std::cout << "gyrorts serve: listening on http://" << server.local_endpoint() << " with "
-            << config.stations.size() << " station(s)" << std::endl;
-
+  // The signals are caught before the line that says the service is up: a supervisor may stop it
+  // as soon as it reads that line.
   asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code& ec, int) {
     if (ec) return;
@@ -559,6 +558,8 @@ int serve_command(std::span<char* const> args) {
         },
         drivers::log_exception("gyrorts serve: shutdown"));
   });
+  std::cout << "gyrorts serve: listening on http://" << server.local_endpoint() << " with "
+            << config.stations.size() << " station(s)" << std::endl;
 
   std::vector<std::thread> threads;
   if (own_station_thread) threads.emplace_back([&] { station_io.run(); });

@@ -210,7 +210,8 @@ TEST(Fusion, AStationWhoseSetUpMovedRaisesTheConsistencyAlertNamingThePair) {
   for (int k = 0; k < 100; ++k) {
     const double t = 0.1 * k;
     // From 5 s on, b's fixes are 6 cm off (its support moved and it has not set up again).
-    const Eigen::Vector3d offset = t >= 5.0 ? Eigen::Vector3d(0.06, 0.0, 0.0) : Eigen::Vector3d();
+    const Eigen::Vector3d offset =
+        t >= 5.0 ? Eigen::Vector3d(0.06, 0.0, 0.0) : Eigen::Vector3d::Zero().eval();
     for (const auto& o :
          {tf.add(make("a", t, p0, 0.002)), tf.add(make("b", t + 0.02, p0 + offset, 0.002))})
       for (const auto& a : o.alerts) alerts.push_back(a);
